@@ -1,0 +1,1 @@
+"""Generated kernels (do not edit: regenerate with `make`)."""

@@ -1,0 +1,1 @@
+"""Code generation: NumPy kernels and LaTeX from derivations (needs the 'derive' extra)."""

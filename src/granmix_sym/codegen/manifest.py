@@ -1,0 +1,124 @@
+"""Content hashes and generated/MANIFEST.json (standard library only: the cached path of the
+runner must not import SymPy).
+
+The input hash of a kernel covers everything its emitted files are a function of: the
+derivation file (and the helper modules next to it), every file of the symbolic engine and of
+the code generator (templates included), and :data:`GENERATOR_VERSION`. A kernel whose input
+hash and emitted-file hashes match the manifest is up to date and is not regenerated.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+GENERATOR_VERSION = "1"
+"""Bump when the emitted format changes in a way the hashed sources do not show."""
+
+MANIFEST_NAME = "MANIFEST.json"
+
+_TUPLE_FIELDS = ("equations", "inputs", "scalar_inputs", "outputs")
+
+
+def sha256_bytes(data: bytes) -> str:
+    """Hex sha256 of ``data``."""
+    return hashlib.sha256(data).hexdigest()
+
+
+def sha256_file(path: Path) -> str | None:
+    """Hex sha256 of a file's bytes, or None when it does not exist."""
+    try:
+        return sha256_bytes(path.read_bytes())
+    except FileNotFoundError:
+        return None
+
+
+def tree_files(root: Path) -> list[Path]:
+    """Every file below ``root``, sorted, without Python caches."""
+    return sorted(
+        p for p in root.rglob("*")
+        if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"
+    )
+
+
+def shared_input_hash(trees: dict[str, Path], extra_files: list[Path]) -> str:
+    """Hash of the inputs every kernel depends on.
+
+    trees:       label -> directory (e.g. "symbolic" -> src/granmix_sym/symbolic); each file is
+                 hashed with its path relative to the directory, so renames count as changes.
+    extra_files: further files hashed by name (helper modules beside the derivations).
+    """
+    digest = hashlib.sha256(f"granmix_sym.codegen {GENERATOR_VERSION}\n".encode())
+    for label, root in sorted(trees.items()):
+        for path in tree_files(root):
+            name = f"{label}/{path.relative_to(root).as_posix()}"
+            digest.update(f"{name}\n{sha256_bytes(path.read_bytes())}\n".encode())
+    for path in sorted(extra_files):
+        digest.update(f"extra/{path.name}\n{sha256_bytes(path.read_bytes())}\n".encode())
+    return digest.hexdigest()
+
+
+def kernel_input_hash(shared: str, source: str, derivation_bytes: bytes) -> str:
+    """Input hash of one kernel: the shared hash, its source path and the derivation's bytes."""
+    return sha256_bytes(f"{shared}\n{source}\n".encode() + derivation_bytes)
+
+
+@dataclass(frozen=True)
+class KernelEntry:
+    """What the manifest records about one kernel.
+
+    source:      derivation module, relative to the repository root (POSIX separators).
+    files:       emitted file (relative to the output directory) -> sha256 of its bytes.
+    """
+
+    name: str
+    source: str
+    input_hash: str
+    title: str
+    equations: tuple[str, ...]
+    inputs: tuple[str, ...]
+    scalar_inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    ops_before_cse: int
+    ops_after_cse: int
+    files: dict[str, str]
+
+    def up_to_date(self, input_hash: str, out_dir: Path) -> bool:
+        """Whether this entry matches ``input_hash`` and every emitted file is intact on disk."""
+        return self.input_hash == input_hash and files_intact(out_dir, self.files)
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """generated/MANIFEST.json: the kernels and the shared files (document, package init)."""
+
+    kernels: dict[str, KernelEntry] = field(default_factory=dict)
+    files: dict[str, str] = field(default_factory=dict)
+    generator_version: str = GENERATOR_VERSION
+
+    def text(self) -> str:
+        """The deterministic JSON text (sorted keys, no timestamps, trailing newline)."""
+        return json.dumps(asdict(self), indent=2, sort_keys=True) + "\n"
+
+
+def files_intact(out_dir: Path, files: dict[str, str]) -> bool:
+    """Whether every file exists under ``out_dir`` with the recorded sha256."""
+    return all(sha256_file(out_dir / rel) == sha for rel, sha in files.items())
+
+
+def read_manifest(out_dir: Path) -> Manifest:
+    """The manifest in ``out_dir``; an empty one when missing, unreadable or of another version
+    (so everything is regenerated)."""
+    try:
+        raw = json.loads((out_dir / MANIFEST_NAME).read_text(encoding="utf-8"))
+        if raw.get("generator_version") != GENERATOR_VERSION:
+            return Manifest()
+        kernels = {
+            name: KernelEntry(**{**entry, **{k: tuple(entry[k]) for k in _TUPLE_FIELDS}})
+            for name, entry in raw["kernels"].items()
+        }
+        return Manifest(kernels=kernels, files=dict(raw["files"]))
+    except (OSError, ValueError, KeyError, TypeError):
+        return Manifest()

@@ -1,0 +1,1 @@
+"""Homogeneous DSMC (review Sec. 4.1)."""

@@ -1,0 +1,191 @@
+"""The Mixture data model: s species of smooth inelastic hard spheres in d dimensions.
+
+Conventions (review, Sec. 2-3):
+  * species-vector arrays have shape (..., s), species-pair arrays (..., s, s); the leading
+    axes are batch axes, shared by all parameters through NumPy broadcasting;
+  * masses and diameters are in any consistent units: only ratios enter the reduced
+    quantities (m_bar = sum_i m_i / s, sigma_bar = sum_i sigma_i / s, Eq. 3.13);
+  * mu[..., i, j] = mu_ij = m_i / (m_i + m_j) (after Eq. 2.3);
+  * phi is the solid volume (d = 3) or area (d = 2) fraction; any other d must be dilute.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from granmix_sym.chi import PHI_MAX, chi, sigma_pair
+
+FRACTION_TOL = 1e-12
+
+
+def _positive_finite(name: str, value) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        raise ValueError(f"{name} must be a sequence of one value per species, got a scalar")
+    if not np.all(np.isfinite(arr)) or np.any(arr <= 0.0):
+        raise ValueError(f"{name} must be finite and > 0 (allowed range (0, inf)), got {arr}")
+    return arr
+
+
+def _check_d(d) -> int:
+    if isinstance(d, bool) or not float(d).is_integer() or int(d) < 1:
+        raise ValueError(f"d must be an integer >= 1, got {d!r}")
+    return int(d)
+
+
+def _check_alpha(alpha, s: int) -> np.ndarray:
+    a = np.asarray(alpha, dtype=float)
+    if a.ndim == 0 or (a.ndim >= 1 and a.shape[-2:] != (s, s)):
+        if a.ndim >= 2 and a.shape[-2:] != (s, s):
+            raise ValueError(
+                f"alpha must be a scalar or a symmetric s x s matrix with s={s}, "
+                f"got shape {a.shape}"
+            )
+        if a.ndim == 1:
+            raise ValueError(f"alpha must be a scalar or an s x s matrix, got shape {a.shape}")
+        a = np.broadcast_to(a[..., None, None], a.shape + (s, s))
+    if not np.all(np.isfinite(a)) or np.any(a < 0.0) or np.any(a > 1.0):
+        raise ValueError(f"alpha must lie in [0, 1] (coefficients of restitution), got {a}")
+    if not np.array_equal(a, np.swapaxes(a, -1, -2)):
+        raise ValueError("alpha must be symmetric: alpha[i, j] == alpha[j, i]")
+    return a
+
+
+@dataclass(frozen=True)
+class Mixture:
+    """A polydisperse granular mixture (review Sec. 2).
+
+    Parameters
+    ----------
+    masses, diameters : (..., s) arrays, > 0 and finite.
+    fractions : (..., s) mole fractions x_i = n_i / n, >= 0, summing to 1 within 1e-12.
+        A zero entry is the exact tracer limit of that species.
+    alpha : scalar, (s, s) or (..., s, s) symmetric matrix of restitution coefficients in [0, 1].
+    phi : solid volume/area fraction, scalar or (...), in [0, PHI_MAX[d]); only 0 when d not in {2, 3}.
+    d : integer dimension >= 1.
+    """
+
+    masses: np.ndarray
+    diameters: np.ndarray
+    fractions: np.ndarray
+    alpha: np.ndarray
+    phi: np.ndarray = field(default_factory=lambda: np.asarray(0.0))
+    d: int = 3
+
+    def __init__(self, masses, diameters, fractions, alpha, phi=0.0, d=3):
+        d = _check_d(d)
+        m = _positive_finite("masses", masses)
+        sig = _positive_finite("diameters", diameters)
+        x = np.asarray(fractions, dtype=float)
+        if x.ndim == 0:
+            raise ValueError("fractions must be a sequence of one value per species")
+        if not np.all(np.isfinite(x)) or np.any(x < 0.0):
+            raise ValueError(f"fractions must be finite and >= 0 (allowed range [0, 1]), got {x}")
+        s_values = {m.shape[-1], sig.shape[-1], x.shape[-1]}
+        if len(s_values) != 1:
+            raise ValueError(
+                "masses, diameters and fractions must have the same number of species "
+                f"(last axis), got {m.shape[-1]}, {sig.shape[-1]}, {x.shape[-1]}"
+            )
+        s = s_values.pop()
+        total = x.sum(axis=-1)
+        if np.any(np.abs(total - 1.0) > FRACTION_TOL):
+            raise ValueError(f"fractions must sum to 1 within {FRACTION_TOL:g}, got sums {total}")
+        a = _check_alpha(alpha, s)
+        p = np.asarray(phi, dtype=float)
+        if not np.all(np.isfinite(p)) or np.any(p < 0.0):
+            raise ValueError(f"phi must be finite and >= 0, got {p}")
+        if d in PHI_MAX:
+            if np.any(p >= PHI_MAX[d]):
+                raise ValueError(
+                    f"phi must lie in [0, {PHI_MAX[d]:.6f}) for d={d} (densest packing; "
+                    f"chi_ij is meaningless beyond), got {p}"
+                )
+        elif np.any(p != 0.0):
+            raise ValueError(f"phi must be 0 for d={d}: chi_ij is only known for d = 2 and 3")
+        try:
+            batch = np.broadcast_shapes(
+                m.shape[:-1], sig.shape[:-1], x.shape[:-1], a.shape[:-2], p.shape
+            )
+        except ValueError as exc:
+            raise ValueError(f"mixture parameters have incompatible batch shapes: {exc}") from None
+        object.__setattr__(self, "masses", np.broadcast_to(m, batch + (s,)))
+        object.__setattr__(self, "diameters", np.broadcast_to(sig, batch + (s,)))
+        object.__setattr__(self, "fractions", np.broadcast_to(x, batch + (s,)))
+        object.__setattr__(self, "alpha", np.broadcast_to(a, batch + (s, s)))
+        object.__setattr__(self, "phi", np.broadcast_to(p, batch))
+        object.__setattr__(self, "d", d)
+
+    # --- shapes -----------------------------------------------------------------------
+    @property
+    def s(self) -> int:
+        """Number of species."""
+        return self.masses.shape[-1]
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Leading (batch) shape shared by all parameters."""
+        return self.masses.shape[:-1]
+
+    @property
+    def dilute(self) -> bool:
+        """True when phi = 0 for every batch element (Boltzmann limit, chi_ij = 1)."""
+        return not np.any(self.phi)
+
+    # --- derived parameters -------------------------------------------------------------
+    @property
+    def x(self) -> np.ndarray:
+        """Mole fractions x_i (alias of fractions), (..., s)."""
+        return self.fractions
+
+    @property
+    def m_bar(self) -> np.ndarray:
+        """m_bar = sum_i m_i / s (after Eq. 3.10), (...)."""
+        return self.masses.mean(axis=-1)
+
+    @property
+    def sigma_bar(self) -> np.ndarray:
+        """sigma_bar = sum_i sigma_i / s (after Eq. 3.13), (...)."""
+        return self.diameters.mean(axis=-1)
+
+    @property
+    def mu(self) -> np.ndarray:
+        """mu[..., i, j] = m_i / (m_i + m_j), (..., s, s)."""
+        m = self.masses
+        return m[..., :, None] / (m[..., :, None] + m[..., None, :])
+
+    @property
+    def sigma_ij(self) -> np.ndarray:
+        """sigma_ij = (sigma_i + sigma_j)/2, (..., s, s)."""
+        return sigma_pair(self.diameters)
+
+    @property
+    def chi(self) -> np.ndarray:
+        """Pair correlation at contact chi_ij: Eq. 3.25 (d=3), Eq. 7.25 (d=2), 1 if dilute."""
+        return chi(self.phi, self.fractions, self.diameters, self.d)
+
+    def theta(self, gamma) -> np.ndarray:
+        """theta_i = m_i T / (m_bar T_i) = m_i / (m_bar gamma_i) (Eq. 3.15), (..., s)."""
+        return self.masses / (self.m_bar[..., None] * np.asarray(gamma, dtype=float))
+
+    def number_density_sigma_d(self) -> np.ndarray:
+        """n sigma_bar^d from phi: phi = n (pi^(d/2)/(2^d Gamma(d/2+1))) M_d, (...)."""
+        d = self.d
+        vol = math.pi ** (d / 2) / (2**d * math.gamma(d / 2 + 1))
+        md = np.sum(self.fractions * self.diameters**d, axis=-1)
+        return self.phi / (vol * md) * self.sigma_bar**d
+
+    def check_gamma(self, gamma) -> np.ndarray:
+        """Validate temperature ratios gamma_i = T_i/T: > 0, finite, sum_i x_i gamma_i = 1."""
+        g = np.asarray(gamma, dtype=float)
+        if g.ndim == 0 or g.shape[-1] != self.s:
+            raise ValueError(f"gamma must have one value per species (last axis {self.s})")
+        if not np.all(np.isfinite(g)) or np.any(g <= 0.0):
+            raise ValueError(f"gamma must be finite and > 0 (allowed range (0, inf)), got {g}")
+        total = np.sum(self.fractions * g, axis=-1)
+        if np.any(np.abs(total - 1.0) > 1e-12 * np.maximum(1.0, np.abs(total))):
+            raise ValueError(f"gamma must satisfy sum_i x_i gamma_i = 1 (Eq. 2.9), got {total}")
+        return np.broadcast_to(g, np.broadcast_shapes(g.shape, self.masses.shape))

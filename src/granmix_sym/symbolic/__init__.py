@@ -1,0 +1,1 @@
+"""The symbolic engine (SymPy only; never imported by the runtime)."""
