@@ -16,7 +16,8 @@ def derive() -> Derivation:
     """Pair kernel of Eq. 3.18 and its theta-derivatives."""
     expr = -2 * theta_i / d * weak_form(c2)
     pair = Output("zeta0_pair", expr, r"\zeta^{(0)}_{ij}",
-                  "pair term of zeta_i^(0), Eq. 3.18 (without x_j chi_ij (sigma_ij/sigma_bar)^(d-1))")
+                  "pair term of zeta_i^(0), Eq. 3.18 "
+                  "(without x_j chi_ij (sigma_ij/sigma_bar)^(d-1))")
     return Derivation(
         name="zeta0",
         title="Maxwellian partial cooling rates",

@@ -15,7 +15,7 @@ from __future__ import annotations
 import importlib.util
 import itertools
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import ModuleType
 
@@ -83,12 +83,17 @@ def compare_kernel_to_mpmath(
     rtol: float = 1e-12,
     atol: float = 0.0,
     dps: int = 50,
+    scales: Mapping[str, Callable[[Mapping[str, float], Mapping[str, mpmath.mpf]], mpmath.mpf]]
+    | None = None,
 ) -> None:
     """Assert that ``module.evaluate`` matches every output of ``derivation`` at ``points``.
 
     The kernel is called once per distinct value of the scalar inputs, on all the points with
     that value as one batch; each result must satisfy |kernel - exact| <= rtol |exact| + atol,
-    exact being the SymPy expression evaluated by mpmath with ``dps`` digits.
+    exact being the SymPy expression evaluated by mpmath with ``dps`` digits. ``scales`` maps an
+    output name to its natural magnitude at a point (given the point and all exact outputs
+    there); for such outputs |exact| is replaced by max(|exact|, scale). Use it for outputs
+    that cross zero inside the domain (derivatives), where relative error is meaningless.
     """
     names = [str(s) for s in derivation.inputs]
     assert tuple(module.INPUTS) == tuple(names), (module.INPUTS, names)
@@ -108,10 +113,17 @@ def compare_kernel_to_mpmath(
             assert value.shape == (len(batch),), (out_name, value.shape)
             with mpmath.workdps(dps):
                 for point, got in zip(batch, value, strict=True):
-                    ref = exact[out_name](*(mpmath.mpf(point[name]) for name in names))
+                    args_mp = [mpmath.mpf(point[name]) for name in names]
+                    ref = exact[out_name](*args_mp)
+                    size = abs(ref)
+                    if scales and out_name in scales:
+                        refs = {name: f(*args_mp) for name, f in exact.items()}
+                        size = max(size, scales[out_name](point, refs))
                     error = abs(mpmath.mpf(float(got)) - ref)
-                    if not error <= rtol * abs(ref) + atol:
+                    if not error <= rtol * size + atol:
                         rel = float(error / abs(ref)) if ref != 0 else float("inf")
-                        failures.append(f"{out_name} at {point}: {float(got)!r} vs "
-                                        f"{mpmath.nstr(ref, 20)} (relative error {rel:.3g})")
+                        failures.append(
+                            f"{out_name} at {point}: {float(got)!r} vs "
+                            f"{mpmath.nstr(ref, 20)} (relative error {rel:.3g})"
+                        )
     assert not failures, f"{len(failures)} mismatches, e.g.:\n" + "\n".join(failures[:10])

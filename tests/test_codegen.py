@@ -23,7 +23,7 @@ from granmix_sym.codegen.__main__ import build_pdf, generate, load_derivation
 from granmix_sym.codegen.manifest import read_manifest, shared_input_hash
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
 from granmix_sym.symbolic.store import Derivation, Output
-from granmix_sym.symbolic.symbols import PAIR_INPUTS, alpha, d, mu, theta_i, theta_j
+from granmix_sym.symbolic.symbols import d, theta_i
 
 _HEAD = """\
 import sympy as sp
@@ -35,7 +35,8 @@ from granmix_sym.symbolic.symbols import PAIR_INPUTS, alpha, d, mu, theta_i, the
 FIXTURES = {
     # zeta-like: Gamma functions of d, a square root of a ratio, half-integer powers, a
     # constant output, outputs of d only and of theta_i only
-    "pair": _HEAD + textwrap.dedent('''
+    "pair": _HEAD
+    + textwrap.dedent("""
         def derive() -> Derivation:
             pref = 4 * sp.pi ** ((d - 1) / 2) / (d * sp.gamma(d / 2))
             root = sp.sqrt((theta_i + theta_j) / (theta_i * theta_j))
@@ -55,12 +56,13 @@ FIXTURES = {
                     Output("only_d", sp.gamma((d + 1) / 2) / sp.gamma(d / 2), "g_d", "d only"),
                     Output("only_i", theta_i ** (d / 2) * pref, "t_i", "theta_i^(d/2)"),
                 ),
-                doc="Fixture with 50% special_characters & $signs$.",
+                doc="Fixture with 50% special_characters & $signs$, ∫dσ.",
                 scalar_inputs=(d,),
             )
-    '''),
+    """),
     # a long polynomial (multline in LaTeX), exp/log, a float, a zero and an integer output
-    "mixed": _HEAD + textwrap.dedent('''
+    "mixed": _HEAD
+    + textwrap.dedent("""
         def derive() -> Derivation:
             poly = sp.expand((1 + alpha) ** 3 * (theta_i + theta_j) ** 4 * mu**2 * (2 - mu))
             long = poly / (theta_i * theta_j) ** 2 * sp.pi ** ((d - 1) / 2) / sp.gamma((d + 3) / 2)
@@ -79,9 +81,10 @@ FIXTURES = {
                 ),
                 scalar_inputs=(d,),
             )
-    '''),
+    """),
     # no scalar inputs at all
-    "plain": _HEAD + textwrap.dedent('''
+    "plain": _HEAD
+    + textwrap.dedent("""
         def derive() -> Derivation:
             return Derivation(
                 name="plain",
@@ -93,7 +96,7 @@ FIXTURES = {
                     Output("one", sp.S.One, "1", "one"),
                 ),
             )
-    '''),
+    """),
 }
 
 
@@ -101,7 +104,7 @@ def write_fixtures(directory: Path, names=tuple(FIXTURES)) -> Path:
     """Write the fixture derivation modules (and a helper to be skipped) to ``directory``."""
     directory.mkdir(parents=True, exist_ok=True)
     for name in names:
-        (directory / f"{name}.py").write_text(FIXTURES[name])
+        (directory / f"{name}.py").write_text(FIXTURES[name], encoding="utf-8")
     (directory / "_helper.py").write_text("raise RuntimeError('helpers are not derivations')\n")
     return directory
 
@@ -112,8 +115,11 @@ def tree_bytes(root: Path) -> dict[str, bytes]:
 
 def run_python(code: str, **env: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True,
-        env={**os.environ, **env}, check=False,
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **env},
+        check=False,
     )
 
 
@@ -325,8 +331,11 @@ def test_rendering_is_a_pure_function_of_the_derivation():
     general = Derivation("k", "t", (), (theta_i, d), outputs, scalar_inputs=(d,))
     assert render.numpy_source(general) == render.numpy_source(general)
     specialised = Derivation(
-        "k_d3", "t", (), (theta_i,), tuple(Output(o.name, o.expr.subs(d, 3), o.latex, o.doc)
-                                           for o in outputs)
+        "k_d3",
+        "t",
+        (),
+        (theta_i,),
+        tuple(Output(o.name, o.expr.subs(d, 3), o.latex, o.doc) for o in outputs),
     )
     namespace: dict = {}
     exec(render.numpy_source(specialised), namespace)
@@ -371,11 +380,23 @@ def test_shared_input_hash_sees_every_file(tmp_path):
 def test_latex_notation(fixture_tree):
     _, out = fixture_tree
     tex = (out / "latex" / "pair.tex").read_text()
-    for snippet in (r"\theta_i", r"\theta_j", r"\mu_{ji}", r"\alpha_{ij}", r"\left(1 + \alpha_{ij}\right)",
-                    r"\Gamma\left(\frac{d}{2}\right)", r"\pi^{\frac{d - 1}{2}}",
-                    r"\Gamma\left(\frac{d + 1}{2}\right)", r"\theta_i^{3/2}",
-                    r"\label{eq:pair:rate}", r"\zeta_{ij} = ", r"50\% special\_characters \& \$signs\$",
-                    r"\section{Fixture pair kernel}", "3.18"):
+    for snippet in (
+        r"\theta_i",
+        r"\theta_j",
+        r"\mu_{ji}",
+        r"\alpha_{ij}",
+        r"\left(1 + \alpha_{ij}\right)",
+        r"\Gamma\left(\frac{d}{2}\right)",
+        r"\pi^{\frac{d - 1}{2}}",
+        r"\Gamma\left(\frac{d + 1}{2}\right)",
+        r"\theta_i^{3/2}",
+        r"\label{eq:pair:rate}",
+        r"\zeta_{ij} = ",
+        r"theta\_i\textasciicircum{}(d/2)",
+        "\\begin{verbatim}\nFixture with 50% special_characters & $signs$, int dsigma.\n",
+        r"\section{Fixture pair kernel}",
+        "3.18",
+    ):
         assert snippet in tex, snippet
     assert tex.startswith("% Generated by granmix_sym.codegen")
 
@@ -393,7 +414,9 @@ def test_document_inputs_every_kernel(fixture_tree):
     _, out = fixture_tree
     document = (out / "latex" / "granmix.tex").read_text()
     assert [line for line in document.splitlines() if line.startswith(r"\input")] == [
-        r"\input{mixed}", r"\input{pair}", r"\input{plain}"
+        r"\input{mixed}",
+        r"\input{pair}",
+        r"\input{plain}",
     ]
     assert r"\usepackage{amsmath}" in document and r"\end{document}" in document
 
@@ -421,9 +444,20 @@ def test_generation_is_deterministic(tmp_path):
     for seed in ("1", "2"):
         out = tmp_path / f"out{seed}"
         run = subprocess.run(
-            [sys.executable, "-m", "granmix_sym.codegen", "--derivations", str(derivations),
-             "--out", str(out), "--jobs", "2"],
-            capture_output=True, text=True, env={**os.environ, "PYTHONHASHSEED": seed},
+            [
+                sys.executable,
+                "-m",
+                "granmix_sym.codegen",
+                "--derivations",
+                str(derivations),
+                "--out",
+                str(out),
+                "--jobs",
+                "2",
+            ],
+            capture_output=True,
+            text=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
         )
         assert run.returncode == 0, run.stderr
         trees.append(tree_bytes(out))

@@ -12,7 +12,7 @@ import pytest
 
 from granmix_sym.codegen.__main__ import check, generate, repo_root
 
-DERIVATION = textwrap.dedent('''
+DERIVATION = textwrap.dedent("""
     import sympy as sp
 
     from granmix_sym.symbolic.store import Derivation, Output
@@ -29,14 +29,24 @@ DERIVATION = textwrap.dedent('''
             outputs=(Output("value", expr, "v", "a value"),),
             scalar_inputs=(d,),
         )
-''')
+""")
 
 
 def run_check(derivations: Path, out: Path) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "granmix_sym.codegen", "--derivations", str(derivations),
-         "--out", str(out), "--check"],
-        capture_output=True, text=True, check=False,
+        [
+            sys.executable,
+            "-m",
+            "granmix_sym.codegen",
+            "--derivations",
+            str(derivations),
+            "--out",
+            str(out),
+            "--check",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
     )
 
 

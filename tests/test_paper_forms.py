@@ -85,36 +85,36 @@ def _binary_point(rng: random.Random):
     return m, sigma, x, al, chi, gamma, th
 
 
-@pytest.mark.parametrize("dim", [2, 3])
-def test_binary_omega_and_xi_are_eqs_7_20_to_7_22(derivation, dim):
-    """General-s composition of the omega/xi pair kernels equals Eqs. 7.20-7.22 for s = 2."""
+def _composed(derivation, point):
+    """omega_11*, omega_12*, xi_1*, xi_2* of a binary composed from the general-s pair kernels."""
     om = derivation("omega")
     o_self, o_part = om.output("omega_self").expr, om.output("omega_partner").expr
     xi_pair = derivation("xi").output("xi_pair").expr
+    m, sigma, x, al, chi, gamma, th = point
+    s12 = (sigma[0] + sigma[1]) / 2
+
+    def w(i, j):
+        return x[j] * chi[i][j] * ((sigma[i] + sigma[j]) / 2 / s12) ** (d - 1)
+
+    def k(expr, i, j):
+        return at(expr, th[i], th[j], m[j] / (m[i] + m[j]), al[i][j])
+
+    omega11 = w(0, 0) * (k(o_self, 0, 0) + k(o_part, 0, 0)) + w(0, 1) * k(o_self, 0, 1)
+    omega12 = w(0, 1) * gamma[0] / gamma[1] * k(o_part, 0, 1)
+    xi = [x[i] * sum(w(i, j) * k(xi_pair, i, j) for j in range(2)) for i in range(2)]
+    return omega11, omega12, xi[0], xi[1]
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_binary_omega_and_xi_are_eqs_7_20_to_7_22(derivation, dim):
+    """General-s composition of the omega/xi pair kernels equals Eqs. 7.20-7.22 for s = 2."""
     rng = random.Random(7 + dim)
     for _ in range(5):
-        m, sigma, x, al, chi, gamma, th = _binary_point(rng)
-        s12 = (sigma[0] + sigma[1]) / 2
-
-        def w(i, j):
-            return x[j] * chi[i][j] * ((sigma[i] + sigma[j]) / 2 / s12) ** (d - 1)
-
-        def mu_ji(i, j):
-            return m[j] / (m[i] + m[j])
-
-        def k(expr, i, j):
-            return at(expr, th[i], th[j], mu_ji(i, j), al[i][j])
-
-        omega11 = (w(0, 0) * (k(o_self, 0, 0) + k(o_part, 0, 0)) + w(0, 1) * k(o_self, 0, 1))
-        omega12 = w(0, 1) * gamma[0] / gamma[1] * k(o_part, 0, 1)
-        xi = [x[i] * sum(w(i, j) * k(xi_pair, i, j) for j in range(2)) for i in range(2)]
+        point = _binary_point(rng)
+        m, sigma, x, al, chi, gamma, th = point
         args = (x, sigma, chi, m, th, al, gamma)
-        checks = [
-            (omega11, paper.omega11_eq_7_21(*args)),
-            (omega12, paper.omega12_eq_7_22(*args)),
-            (xi[0], paper.xi_eq_7_20(0, *args)),
-            (xi[1], paper.xi_eq_7_20(1, *args)),
-        ]
-        for ours, theirs in checks:
-            a, b = (sp.N(e.subs(d, dim), 40) for e in (ours, theirs))
+        theirs = (paper.omega11_eq_7_21(*args), paper.omega12_eq_7_22(*args),
+                  paper.xi_eq_7_20(0, *args), paper.xi_eq_7_20(1, *args))
+        for ours, ref in zip(_composed(derivation, point), theirs, strict=True):
+            a, b = (sp.N(e.subs(d, dim), 40) for e in (ours, ref))
             assert abs(a - b) <= sp.Float("1e-30", 40) * abs(b), (a, b)

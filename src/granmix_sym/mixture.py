@@ -64,7 +64,8 @@ class Mixture:
     fractions : (..., s) mole fractions x_i = n_i / n, >= 0, summing to 1 within 1e-12.
         A zero entry is the exact tracer limit of that species.
     alpha : scalar, (s, s) or (..., s, s) symmetric matrix of restitution coefficients in [0, 1].
-    phi : solid volume/area fraction, scalar or (...), in [0, PHI_MAX[d]); only 0 when d not in {2, 3}.
+    phi : solid volume/area fraction, scalar or (...), in [0, PHI_MAX[d]); must be 0 when d is
+        not 2 or 3.
     d : integer dimension >= 1.
     """
 

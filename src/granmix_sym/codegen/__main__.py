@@ -24,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -189,13 +189,15 @@ def generate(
     start = time.perf_counter()
     derivations_dir, out_dir = Path(derivations_dir).resolve(), Path(out_dir).resolve()
     say = log or (lambda line: None)
+    if not derivations_dir.is_dir():
+        raise ValueError(f"no derivations directory {derivations_dir}")
     files = derivation_files(derivations_dir)
     old = read_manifest(out_dir)
     old_by_source = {entry.source: entry for entry in old.kernels.values()}
     selected = _select(files, old_by_source, derivations_dir, only)
     shared = shared_input_hash(
         {"symbolic": SYMBOLIC_DIR, "codegen": CODEGEN_DIR},
-        [p for p in derivations_dir.glob("_*.py")],
+        list(derivations_dir.glob("_*.py")),
     )
     entries: dict[str, KernelEntry] = {}
     reports: list[KernelReport] = []
@@ -215,7 +217,9 @@ def generate(
     for built in _build_all(todo, jobs):
         if built.entry.name in entries:
             clash = entries[built.entry.name].source
-            raise ValueError(f"kernel {built.entry.name!r} is produced by {clash} and {built.entry.source}")
+            raise ValueError(
+                f"kernel {built.entry.name!r} is produced by {clash} and {built.entry.source}"
+            )
         entries[built.entry.name] = built.entry
         reports.append(built.report)
         say(_report_line(built.report))
@@ -249,12 +253,14 @@ def _select(
     return {path for path, aliases in names.items() if aliases & set(only)}
 
 
-def _build_all(todo: list[tuple[Path, str, str]], jobs: int) -> list[_Built]:
-    """Build the kernels, in ``jobs`` worker processes when there is more than one."""
+def _build_all(todo: list[tuple[Path, str, str]], jobs: int) -> Iterator[_Built]:
+    """Build the kernels in order, in ``jobs`` worker processes when there is more than one."""
     if jobs > 1 and len(todo) > 1:
         with ProcessPoolExecutor(max_workers=min(jobs, len(todo))) as pool:
-            return list(pool.map(build_kernel, *zip(*todo, strict=True)))
-    return [build_kernel(*item) for item in todo]
+            yield from pool.map(build_kernel, *zip(*todo, strict=True))
+    else:
+        for item in todo:
+            yield build_kernel(*item)
 
 
 def _finish(
@@ -262,7 +268,11 @@ def _finish(
 ) -> Manifest:
     """Write the document, package init and manifest when they changed; return the manifest."""
     unchanged = not rebuilt and entries.keys() == old.kernels.keys()
-    if unchanged and old.files.keys() == {DOCUMENT, PACKAGE_INIT} and files_intact(out_dir, old.files):
+    if (
+        unchanged
+        and old.files.keys() == {DOCUMENT, PACKAGE_INIT}
+        and files_intact(out_dir, old.files)
+    ):
         manifest = Manifest(kernels=entries, files=old.files)
     else:
         from granmix_sym.codegen import render
@@ -282,6 +292,7 @@ def _finish(
 
 def _remove_stale(out_dir: Path, old: Manifest, new: Manifest) -> list[str]:
     """Delete the files the old manifest recorded and the new one does not."""
+
     def recorded(manifest: Manifest) -> set[str]:
         return set(manifest.files).union(*(e.files for e in manifest.kernels.values()))
 
@@ -365,7 +376,11 @@ def _display(path: Path) -> str:
     """``path`` relative to the repository root when inside it (for messages)."""
     root = repo_root()
     resolved = path.resolve()
-    return resolved.relative_to(root).as_posix() if root and resolved.is_relative_to(root) else str(path)
+    return (
+        resolved.relative_to(root).as_posix()
+        if root and resolved.is_relative_to(root)
+        else str(path)
+    )
 
 
 def build_pdf(latex_dir: Path) -> int:
@@ -402,7 +417,9 @@ def _parser() -> argparse.ArgumentParser:
         prog="python -m granmix_sym.codegen",
         description="Generate NumPy kernels and LaTeX from the derivations (see module doc).",
     )
-    parser.add_argument("--derivations", type=Path, help="derivation modules (default: derivations/)")
+    parser.add_argument(
+        "--derivations", type=Path, help="derivation modules (default: derivations/)"
+    )
     parser.add_argument("--out", type=Path, help="output directory (default: generated/)")
     parser.add_argument("--force", action="store_true", help="regenerate even if up to date")
     parser.add_argument("--only", nargs="+", metavar="NAME", help="derivation modules or kernels")
@@ -429,19 +446,25 @@ def main(argv: Sequence[str] | None = None) -> int:
         for problem in problems:
             print(problem.rstrip("\n"))
         if problems:
-            print(f"drift check FAILED: {len(problems)} of {n_files} files differ from a fresh "
-                  f"regeneration; run `make` and commit {_display(out_dir)}/")
+            print(
+                f"drift check FAILED: {len(problems)} of {n_files} files differ from a fresh "
+                f"regeneration; run `make` and commit {_display(out_dir)}/"
+            )
             return 1
-        print(f"drift check passed: {_display(out_dir)}/ matches a fresh regeneration "
-              f"({n_files} files)")
+        print(
+            f"drift check passed: {_display(out_dir)}/ matches a fresh regeneration "
+            f"({n_files} files)"
+        )
         return 0
     try:
         report = generate(derivations_dir, out_dir, args.force, args.only, args.jobs, log=print)
     except ValueError as error:
         parser.exit(2, f"error: {error}\n")
     n_new = len(report.generated)
-    print(f"granmix_sym.codegen: {n_new} generated, {len(report.kernels) - n_new} up to date, "
-          f"{len(report.removed)} removed in {report.seconds:.2f} s")
+    print(
+        f"granmix_sym.codegen: {n_new} generated, {len(report.kernels) - n_new} up to date, "
+        f"{len(report.removed)} removed in {report.seconds:.2f} s"
+    )
     return build_pdf(out_dir / "latex") if args.latex_pdf else 0
 
 

@@ -22,6 +22,9 @@ from granmix_sym.symbolic.symbols import d
 LINE_WIDTH = 150
 """Characters of LaTeX source per displayed line (a proxy for the printed width)."""
 
+OPEN_MIN = 40
+"""Sum factors of a long product printing longer than this are opened with brackets."""
+
 
 class PaperLatexPrinter(LatexPrinter):
     """SymPy's LaTeX printer with the notation of the review."""
@@ -34,7 +37,9 @@ class PaperLatexPrinter(LatexPrinter):
         if not sep or not base.isalpha() or not sub.isalnum():
             return super()._print_Symbol(expr, style)
         sub_tex = translate(sub)
-        return f"{translate(base)}_{sub_tex}" if len(sub) == 1 else f"{translate(base)}_{{{sub_tex}}}"
+        return (
+            f"{translate(base)}_{sub_tex}" if len(sub) == 1 else f"{translate(base)}_{{{sub_tex}}}"
+        )
 
     def _as_ordered_terms(self, expr: sp.Basic, order: str | None = None) -> list[sp.Basic]:
         terms = list(super()._as_ordered_terms(expr, order=order))
@@ -61,8 +66,8 @@ def equation_lines(printer: PaperLatexPrinter, expr: sp.Expr, width: int = LINE_
     """The LaTeX of ``expr`` as one or more lines of about ``width`` source characters.
 
     A line break is only placed before a ``+``/``-`` of a sum that is the expression itself or
-    an (opened) factor of a product at a breakable level, never inside a fraction, root,
-    exponent or function argument.
+    an (opened) factor of a product at a breakable level, or before such an opened factor;
+    never inside a fraction, root, exponent or function argument.
     """
     whole = printer.doprint(expr)
     if len(whole) <= width:
@@ -71,7 +76,7 @@ def equation_lines(printer: PaperLatexPrinter, expr: sp.Expr, width: int = LINE_
     current = ""
     for text, breakable in _pieces(printer, expr, width):
         if breakable and current and len(current) + len(text) > width:
-            lines.append(current)
+            lines.append(current.rstrip())
             current = text.lstrip()
         else:
             current += text
@@ -102,25 +107,26 @@ def _sum_pieces(printer: PaperLatexPrinter, expr: sp.Add, width: int) -> list[tu
     return pieces
 
 
-def _product_pieces(
-    printer: PaperLatexPrinter, expr: sp.Mul, width: int
-) -> list[tuple[str, bool]]:
-    """Products: long sums (or powers of long sums) among the factors are opened."""
+def _product_pieces(printer: PaperLatexPrinter, expr: sp.Mul, width: int) -> list[tuple[str, bool]]:
+    """A long product: its sum factors (and integer powers of sums) longer than
+    :data:`OPEN_MIN` are opened as ``\\Bigl[ ... \\Bigr]`` after the other factors."""
+    if len(printer.doprint(expr)) <= width:
+        return [(printer.doprint(expr), False)]
     opened, rest = [], []
     for factor in sp.Mul.make_args(expr):
-        base = factor.base if factor.is_Pow else factor
-        if base.is_Add and len(printer.doprint(factor)) > width:
-            opened.append(factor)
+        base, exp = (factor.base, factor.exp) if factor.is_Pow else (factor, sp.S.One)
+        if base.is_Add and exp.is_Integer and len(printer.doprint(factor)) > OPEN_MIN:
+            opened.append((base, exp))
         else:
             rest.append(factor)
     if not opened:
         return [(printer.doprint(expr), False)]
     prefix = sp.Mul(*rest)
-    pieces = [("- " if prefix == -1 else "" if prefix == 1 else printer.doprint(prefix) + " ", False)]
-    for factor in opened:
-        base, exp = (factor.base, factor.exp) if factor.is_Pow else (factor, sp.S.One)
-        pieces.append((r"\Bigl[", False))
+    pieces = [
+        ("- " if prefix == -1 else "" if prefix == 1 else printer.doprint(prefix) + " ", False)
+    ]
+    for base, exp in opened:
+        pieces.append((r"\Bigl[", True))
         pieces += _pieces(printer, base, width)
-        closing = r"\Bigr]" if exp == 1 else rf"\Bigr]^{{{printer.doprint(exp)}}}"
-        pieces.append((closing, False))
+        pieces.append((r"\Bigr]" if exp == 1 else rf"\Bigr]^{{{printer.doprint(exp)}}}", False))
     return pieces

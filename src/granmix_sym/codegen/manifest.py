@@ -38,7 +38,8 @@ def sha256_file(path: Path) -> str | None:
 def tree_files(root: Path) -> list[Path]:
     """Every file below ``root``, sorted, without Python caches."""
     return sorted(
-        p for p in root.rglob("*")
+        p
+        for p in root.rglob("*")
         if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"
     )
 

@@ -13,6 +13,7 @@ Statements are finally renumbered x0, x1, ... in execution order (scalars first)
 from __future__ import annotations
 
 import keyword
+import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -69,7 +70,7 @@ def plan_kernel(derivation: Derivation) -> KernelPlan:
             scalar_symbols.add(symbol)
         else:
             array.append((symbol, expr))
-    hoister = _ScalarHoister(scalar_symbols)
+    hoister = _ScalarHoister(scalar_symbols, known={expr: symbol for symbol, expr in scalar})
     array = [(symbol, hoister(expr)) for symbol, expr in array]
     outputs = [hoister(expr) for expr in reduced]
     statements = scalar + hoister.statements + array
@@ -92,12 +93,13 @@ class _ScalarHoister:
 
     In sums and products the scalar arguments are grouped into one hoisted term/factor, so
     ``4*pi**((d-1)/2)/gamma(d/2)*theta_i`` becomes ``x*theta_i``. Cheap scalar pieces (numbers,
-    symbols, pi, a number times a symbol) stay inline. Equal pieces share one symbol.
+    symbols, pi, a number times a symbol) stay inline. Equal pieces share one symbol, and a
+    piece equal to a ``known`` scalar statement (expr -> symbol) reuses that statement.
     """
 
-    def __init__(self, scalar_symbols: set[sp.Symbol]) -> None:
+    def __init__(self, scalar_symbols: set[sp.Symbol], known: dict[sp.Expr, sp.Symbol]) -> None:
         self._scalar = scalar_symbols
-        self._names: dict[sp.Expr, sp.Dummy] = {}
+        self._names: dict[sp.Expr, sp.Symbol] = dict(known)
         self.statements: list[tuple[sp.Symbol, sp.Expr]] = []
 
     def __call__(self, expr: sp.Expr) -> sp.Expr:
@@ -116,9 +118,9 @@ class _ScalarHoister:
     def _is_scalar(self, expr: sp.Expr) -> bool:
         return expr.free_symbols <= self._scalar
 
-    def _name(self, expr: sp.Expr) -> sp.Dummy:
+    def _name(self, expr: sp.Expr) -> sp.Symbol:
         if expr not in self._names:
-            self._names[expr] = sp.Dummy(f"s{len(self._names)}")
+            self._names[expr] = sp.Dummy(f"s{len(self.statements)}")
             self.statements.append((self._names[expr], expr))
         return self._names[expr]
 
@@ -149,7 +151,11 @@ def _check_names(derivation: Derivation) -> None:
 
 
 def numpy_source(
-    derivation: Derivation, *, source: str = "", input_hash: str = "", plan: KernelPlan | None = None
+    derivation: Derivation,
+    *,
+    source: str = "",
+    input_hash: str = "",
+    plan: KernelPlan | None = None,
 ) -> str:
     """The text of generated/<name>.py for ``derivation``.
 
@@ -170,7 +176,8 @@ def numpy_source(
     ]
     codes = [code for _, code in scalar_statements + array_statements]
     codes += [out["code"] for out in outputs]
-    body = _python_env().get_template("numpy_module.py.j2").render(
+    template = _python_env().get_template("numpy_module.py.j2")
+    body = template.render(
         title=derivation.title,
         doc=derivation.doc,
         equations=derivation.equations,
@@ -198,7 +205,8 @@ def latex_source(derivation: Derivation, *, source: str = "", input_hash: str = 
         }
         for out in derivation.outputs
     ]
-    body = _latex_env().get_template("latex_quantity.tex.j2").render(
+    template = _latex_env().get_template("latex_quantity.tex.j2")
+    body = template.render(
         name=derivation.name,
         title=derivation.title,
         doc=derivation.doc,
@@ -211,9 +219,8 @@ def latex_source(derivation: Derivation, *, source: str = "", input_hash: str = 
 
 def document_source(kernels: Sequence[str]) -> str:
     """The text of generated/latex/granmix.tex, which \\input's every kernel's .tex file."""
-    body = _latex_env().get_template("latex_document.tex.j2").render(
-        kernels=kernels, generator_version=GENERATOR_VERSION
-    )
+    template = _latex_env().get_template("latex_document.tex.j2")
+    body = template.render(kernels=kernels, generator_version=GENERATOR_VERSION)
     return _with_header("%", body, source="", input_hash="")
 
 
@@ -253,6 +260,7 @@ def _latex_env() -> jinja2.Environment:
         comment_end_string="#>",
     )
     env.filters["tex"] = _tex_escape
+    env.filters["verbatim"] = _tex_verbatim
     return env
 
 
@@ -294,5 +302,53 @@ _TEX_SPECIALS = {
 
 
 def _tex_escape(text: str) -> str:
-    """Plain text safe in LaTeX."""
-    return "".join(_TEX_SPECIALS.get(char, char) for char in text)
+    """Plain text safe in LaTeX (pdflatex: ASCII only)."""
+    return "".join(_TEX_SPECIALS.get(char, char) for char in _ascii(text))
+
+
+def _tex_verbatim(text: str) -> str:
+    """Text for a verbatim environment: ASCII, without trailing blank lines."""
+    return _ascii(text).replace(r"\end{verbatim}", r"\end {verbatim}").rstrip()
+
+
+_ASCII = {
+    "∫": "int ",
+    "∑": "sum",
+    "∏": "prod",
+    "∂": "d",
+    "∞": "inf",
+    "≤": "<=",
+    "≥": ">=",
+    "≠": "!=",
+    "≈": "~",
+    "×": "x",
+    "·": ".",
+    "−": "-",
+    "–": "-",
+    "—": "--",
+    "→": "->",
+    "±": "+-",
+    "√": "sqrt",
+    "²": "^2",
+    "³": "^3",
+    "‖": "||",
+    "⟨": "<",
+    "⟩": ">",
+}
+
+
+def _ascii(text: str) -> str:
+    """``text`` with every non-ASCII character spelled in ASCII (Greek letters by name)."""
+    return "".join(char if char.isascii() else _ascii_char(char) for char in text)
+
+
+def _ascii_char(char: str) -> str:
+    if char in _ASCII:
+        return _ASCII[char]
+    name = unicodedata.name(char, "")
+    if name.startswith("GREEK SMALL LETTER "):
+        return name.removeprefix("GREEK SMALL LETTER ").lower()
+    if name.startswith("GREEK CAPITAL LETTER "):
+        return name.removeprefix("GREEK CAPITAL LETTER ").capitalize()
+    decomposed = unicodedata.normalize("NFKD", char).encode("ascii", "ignore").decode()
+    return decomposed or f"[U+{ord(char):04X}]"

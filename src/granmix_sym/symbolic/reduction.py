@@ -15,13 +15,12 @@ r^a Gp^b Q^k u^p w^n integrates in closed form; no sympy.integrate is used.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
-
-from granmix_sym.symbolic.symbols import alpha, d, mu, theta_i, theta_j
 from sympy.polys.rings import ring
 
+from granmix_sym.symbolic.symbols import alpha, d, mu, theta_i, theta_j
 from granmix_sym.symbolic.vectors import COEFFS, inv_A, inv_i, inv_j
 
 HALF = sp.Rational(1, 2)
@@ -58,7 +57,7 @@ def _gamma_to_base(expr: sp.Expr) -> sp.Expr:
     return expr.replace(lambda e: isinstance(e, sp.gamma), lambda e: rebase(e.args[0]))
 
 
-@lru_cache(maxsize=None)
+@cache
 def hemisphere(p: int, n: int) -> tuple[sp.Expr, int]:
     """∫dsigma Theta(u) u^p w^n = factor * Q^m with n = 2m (0 if n is odd).
 
@@ -75,7 +74,7 @@ def hemisphere(p: int, n: int) -> tuple[sp.Expr, int]:
     return factor, m
 
 
-@lru_cache(maxsize=None)
+@cache
 def gaussian_factor(a: int, b: int, k: int) -> sp.Expr:
     """Gaussian moments of r^a Gp^b Q^k times the normalisation (theta_i theta_j / pi^2)^(d/2),
     divided by A^(-(b/2 + k)) B^(-a/2), i.e. the d-dependent numerical factor only.
@@ -95,7 +94,7 @@ def gaussian_factor(a: int, b: int, k: int) -> sp.Expr:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def monomial(a: int, b: int, k: int, p: int, n: int, with_sigma: bool) -> tuple[sp.Expr, int]:
     """E[r^a Gp^b Q^k u^p w^n] = R0 * ratio(d) * A^(-(b/2 + k + m)) * B^(-a/2).
 

@@ -59,7 +59,8 @@ class Derivation:
         for out in self.outputs:
             extra = out.expr.free_symbols - allowed
             if extra:
-                raise ValueError(f"{self.name}.{out.name}: undeclared symbols {sorted(map(str, extra))}")
+                names = sorted(map(str, extra))
+                raise ValueError(f"{self.name}.{out.name}: undeclared symbols {names}")
         if not set(self.scalar_inputs) <= allowed:
             raise ValueError(f"{self.name}: scalar_inputs must be among inputs")
 

@@ -13,8 +13,8 @@ written in the reduced integration variables
 All arithmetic happens in a sparse polynomial ring whose coefficients are polynomials in the
 pair parameters (theta_i, theta_j, mu_ji, alpha_ij, d) and in three auxiliary inverses
 1/theta_i, 1/theta_j, 1/(theta_i + theta_j): exact, free of rational-function gcds, and far
-faster than expanding SymPy expression trees. Vector and tensor moments are contracted to scalars before
-integration (isotropy; collision-integrals.md step 4).
+faster than expanding SymPy expression trees. Vector and tensor moments are contracted to
+scalars before integration (isotropy; collision-integrals.md step 4).
 """
 
 from __future__ import annotations
