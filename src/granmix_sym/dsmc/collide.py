@@ -1,8 +1,8 @@
 """Collision stage of the homogeneous single-cell DSMC (review Sec. 4.1).
 
-Storage layout: the velocities of one cell are a component-major array ``u`` of shape
-(d, N), species stored in contiguous blocks (species i occupies columns
-``offsets[i]:offsets[i] + counts[i]``). Every vector argument below has its vector axis first.
+Storage layout: the velocities of one cell are an array ``u`` of shape (N, d), species stored
+in contiguous blocks (species i occupies rows ``offsets[i]:offsets[i] + counts[i]``). Vector
+arguments below have the vector axis last.
 
 One sub-step (:func:`substep`) processes, for every unordered species pair (i, j), a number of
 candidate pairs proportional to omega_max^(ij) (Bird's majorant, review Sec. 4.1), drawn so that
@@ -43,40 +43,42 @@ def collision_update(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Post-collisional velocities of a direct collision, Eq. 2.4.
 
-    v1' = v1 - mu_21 (1 + alpha_12)(sigma.g12) sigma,  v2' = v2 + mu_12 (1 + alpha_12)(sigma.g12) sigma,
-    with g12 = v1 - v2 and mu_12 = m_1 / (m_1 + m_2) (so mu_21 = 1 - mu_12). Arrays have the vector
-    axis first, shape (d, ...); alpha and mu12 broadcast against the trailing axes.
+    v1' = v1 - mu_21 (1 + alpha_12)(sigma.g12) sigma,
+    v2' = v2 + mu_12 (1 + alpha_12)(sigma.g12) sigma,
+    with g12 = v1 - v2 and mu_12 = m_1 / (m_1 + m_2) (so mu_21 = 1 - mu_12). Arrays have shape
+    (..., d); alpha and mu12 broadcast against the leading axes.
     """
     g = v1 - v2
-    impulse = (1.0 + alpha) * np.sum(sigma * g, axis=0) * sigma
+    impulse = ((1.0 + alpha) * np.einsum("...i,...i->...", sigma, g))[..., None] * sigma
+    mu12 = np.asarray(mu12)[..., None]
     return v1 - (1.0 - mu12) * impulse, v2 + mu12 * impulse
 
 
 def energy_change(g: np.ndarray, sigma: np.ndarray, alpha, m_red) -> np.ndarray:
     """Kinetic-energy change of a collision, Eq. 2.4.2: -(m_ij/2)(sigma.g12)^2 (1 - alpha_ij^2)."""
-    sg = np.sum(sigma * g, axis=0)
+    sg = np.einsum("...i,...i->...", sigma, g)
     return -0.5 * m_red * sg * sg * (1.0 - alpha * alpha)
 
 
 def impact_directions(g_hat: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """Unit vectors sigma drawn with density proportional to Theta(g.sigma)(g.sigma), Eq. 3.2.
 
-    g_hat: (d, k) unit relative velocities, d = 2 or 3. For spheres sigma = (g_hat - w)/|g_hat - w|
+    g_hat: (k, d) unit relative velocities, d = 2 or 3. For spheres sigma = (g_hat - w)/|g_hat - w|
     with w uniform on the sphere (then (sigma.g_hat)^2 is uniform on [0, 1], the hard-sphere law);
     for disks sigma = sqrt(1 - s^2) g_hat + s g_hat_perp with s uniform on [-1, 1].
     """
-    d, k = g_hat.shape
+    k, d = g_hat.shape
     if d == 3:
         c = rng.uniform(-1.0, 1.0, k)
         phi = rng.uniform(0.0, 2.0 * math.pi, k)
         r = np.sqrt(1.0 - c * c)
-        w = np.stack((r * np.cos(phi), r * np.sin(phi), c))
-        sigma = g_hat - w
-        return sigma / np.sqrt(np.sum(sigma * sigma, axis=0))
+        sigma = g_hat - np.stack((r * np.cos(phi), r * np.sin(phi), c), axis=1)
+        return sigma / np.sqrt(np.einsum("ij,ij->i", sigma, sigma))[:, None]
     if d == 2:
         s = rng.uniform(-1.0, 1.0, k)
         c = np.sqrt(1.0 - s * s)
-        return np.stack((c * g_hat[0] - s * g_hat[1], c * g_hat[1] + s * g_hat[0]))
+        gx, gy = g_hat[:, 0], g_hat[:, 1]
+        return np.stack((c * gx - s * gy, c * gy + s * gx), axis=1)
     raise ValueError(f"d must be one of {SUPPORTED_DIMS} for the DSMC, got {d}")
 
 
@@ -173,6 +175,8 @@ def substep(
     need = np.zeros(s, dtype=np.int64)
     np.add.at(need, types.i, m_t)
     np.add.at(need, types.j, m_t)
+    if np.any(need > counts):
+        raise ValueError("dtau too long: a sub-step would need more candidates than particles")
     pools = [distinct_indices(rng, int(offsets[i]), int(counts[i]), int(need[i]), mark)
              for i in range(s)]
     used = np.zeros(s, dtype=np.int64)
@@ -188,11 +192,10 @@ def substep(
     a = np.concatenate(first)
     b = np.concatenate(second)
     tt = np.repeat(np.arange(m_t.size), m_t)
-    va = np.take(u, a, axis=1)
-    vb = np.take(u, b, axis=1)
+    va = np.take(u, a, axis=0)
+    vb = np.take(u, b, axis=0)
     g = va - vb
-    gn = np.sqrt(np.sum(g * g, axis=0))
-    w = types.weight[tt] * gn
+    w = types.weight[tt] * np.sqrt(np.einsum("ij,ij->i", g, g))
     w_max = omega_max[tt]
     exceed = w > w_max
     if exceed.any():
@@ -200,11 +203,13 @@ def substep(
     acc = np.flatnonzero(w > rng.random(w.size) * w_max)
     if acc.size == 0:
         return 0, 0.0
-    a, b, tt, gn = a[acc], b[acc], tt[acc], gn[acc]
-    va, vb, g = va[:, acc], vb[:, acc], g[:, acc]
-    sigma = impact_directions(g / gn, rng)
+    tt, g = tt[acc], g[acc]
+    sigma = impact_directions(g * (types.weight[tt] / w[acc])[:, None], rng)
     alpha = types.alpha[tt]
-    v1, v2 = collision_update(va, vb, sigma, alpha, types.mu_ij[tt])
-    u[:, a] = v1
-    u[:, b] = v2
+    v1, v2 = collision_update(va[acc], vb[acc], sigma, alpha, types.mu_ij[tt])
+    flat = u.reshape(-1)
+    d = u.shape[1]
+    cols = np.arange(d)
+    flat[(d * a[acc])[:, None] + cols] = v1
+    flat[(d * b[acc])[:, None] + cols] = v2
     return acc.size, float(np.sum(energy_change(g, sigma, alpha, types.m_red[tt])))

@@ -25,8 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
+from granmix_sym.dsmc import accel
 from granmix_sym.dsmc.collide import SUPPORTED_DIMS, PairTypes, substep, unit_ball_volume
-from granmix_sym.dsmc.observables import species_moments
+from granmix_sym.dsmc.observables import flow_velocity, species_moments
 from granmix_sym.dsmc.result import DsmcResult
 from granmix_sym.dsmc.storage import atomic_savez, from_json_array, load_npz, to_json_array
 from granmix_sym.mixture import Mixture
@@ -34,6 +35,7 @@ from granmix_sym.mixture import Mixture
 MAX_CANDIDATE_FRACTION = 0.5  # at most this fraction of a species is a candidate per sub-step
 OMEGA_MAX_START = 5.0  # initial omega_max: 5 x rms relative-velocity component (then updated)
 CHECKPOINT_VERSION = 1
+BACKENDS = ("auto", "numpy", "numba")
 
 
 def species_counts(fractions: np.ndarray, particles: int) -> np.ndarray:
@@ -72,16 +74,29 @@ class _Setup:
     substep: float
     t0: float
     nu_factor: float
+    backend: str
 
     @property
     def n(self) -> int:
         return int(self.counts.sum())
 
 
-def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sample_every) -> _Setup:
+def _resolve_backend(backend: str) -> str:
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "auto":
+        return "numba" if accel.AVAILABLE else "numpy"
+    if backend == "numba" and not accel.AVAILABLE:
+        raise ValueError("backend='numba' needs the optional dependency numba (pip install numba)")
+    return backend
+
+
+def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sample_every,
+                backend) -> _Setup:
     if mixture.batch_shape != ():
         raise ValueError(
-            f"the DSMC takes a single mixture, got a batched one (batch_shape {mixture.batch_shape})"
+            "the DSMC takes a single mixture, got a batched one "
+            f"(batch_shape {mixture.batch_shape})"
         )
     d, s = mixture.d, mixture.s
     if d not in SUPPORTED_DIMS:
@@ -115,6 +130,7 @@ def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sampl
         substep=substep_,
         t0=l11 / math.sqrt(2.0 * temps0[0] / mixture.masses[0]),
         nu_factor=float(mixture.sigma_bar ** (d - 1) * math.sqrt(2.0 / mixture.m_bar)),
+        backend=_resolve_backend(backend),
     )
 
 
@@ -135,6 +151,7 @@ def _config(setup: _Setup, replicas: int, seed: int) -> dict:
         "seed": seed,
         "T0": setup.temps0.tolist(),
         "substep": setup.substep,
+        "backend": setup.backend,
     }
 
 
@@ -146,17 +163,19 @@ class _Replica:
         self.rng = rng
         ns, s = setup.targets.size, setup.counts.size
         m = setup.mixture.masses
-        self.mark = np.full(setup.n, np.iinfo(np.int64).max, dtype=np.int64)
+        numba_backend = setup.backend == "numba"
+        self.mark = np.full(setup.n, 0 if numba_backend else np.iinfo(np.int64).max, np.int64)
+        self.xoshiro = None
         if state is not None:
             self._restore(state)
             return
         self.cpp, self.t, self.logt = np.zeros(ns), np.zeros(ns), np.zeros(ns)
         self.gamma, self.a2, self.zeta = np.zeros((ns, s)), np.zeros((ns, s)), np.zeros(ns - 1)
         d = setup.mixture.d
-        self.u = rng.standard_normal((d, setup.n))
+        self.u = rng.standard_normal((setup.n, d))
         for i in range(s):
-            blk = self.u[:, setup.offsets[i]:setup.offsets[i] + setup.counts[i]]
-            blk -= blk.mean(axis=1, keepdims=True)
+            blk = self.u[setup.offsets[i]:setup.offsets[i] + setup.counts[i]]
+            blk -= blk.mean(axis=0)
             blk *= np.sqrt(setup.temps0[i] * d * setup.counts[i] / (m[i] * np.sum(blk * blk)))
         t = setup.types
         spread = np.sqrt(setup.temps0[t.i] / m[t.i] + setup.temps0[t.j] / m[t.j])
@@ -166,6 +185,8 @@ class _Replica:
         self.k = 0
         self.time = 0.0
         self.log_lambda = 0.0
+        if numba_backend:
+            self.xoshiro = accel.seed_state(rng)
         self._record(0, *species_moments(self.u, setup.offsets, setup.counts, m), zeta=None)
 
     # --- state -----------------------------------------------------------------------------
@@ -176,6 +197,8 @@ class _Replica:
         out = {name: getattr(self, name) for name in self._ARRAYS}
         out["scalars"] = to_json_array({name: getattr(self, name) for name in self._SCALARS})
         out["rng"] = to_json_array(self.rng.bit_generator.state)
+        if self.xoshiro is not None:
+            out["xoshiro"] = self.xoshiro
         return out
 
     def _restore(self, state: dict) -> None:
@@ -184,6 +207,8 @@ class _Replica:
         for name, value in from_json_array(state["scalars"]).items():
             setattr(self, name, value)
         self.rng.bit_generator.state = from_json_array(state["rng"])
+        if "xoshiro" in state:
+            self.xoshiro = np.array(state["xoshiro"])
 
     @property
     def done(self) -> bool:
@@ -200,9 +225,7 @@ class _Replica:
         self.gamma[k], self.a2[k] = temps / temp, a2
         if zeta is not None:
             self.zeta[k - 1] = zeta
-        m_k = np.repeat(st.mixture.masses, st.counts)
-        flow = (self.u @ m_k) / m_k.sum()
-        self.u -= flow[:, None]
+        self.u -= flow_velocity(self.u, st.counts, st.mixture.masses)
         self.u *= 1.0 / math.sqrt(temp)
         self.log_lambda += 0.5 * math.log(temp)
         self.dtau = self._substep_length(temps / temp)
@@ -226,9 +249,26 @@ class _Replica:
         """Collide until the next sample target (collisions per particle), then sample."""
         st = self.setup
         target = st.targets[self.k + 1] * st.n / 2.0
-        temp, nu_dt = 1.0, 0.0
-        scale = 2.0 / (st.n * st.mixture.d)
         lam = math.exp(self.log_lambda)
+        if self.xoshiro is not None:
+            t = st.types
+            self.collisions, elapsed, nu_dt = accel.advance(
+                self.u, st.offsets, st.counts, t.i, t.j, t.weight, t.rate, t.alpha, t.mu_ij,
+                t.m_red, self.omega_max, self.carry, self.dtau, target, self.collisions,
+                self.mark, self.xoshiro, st.nu_factor, lam)
+        else:
+            elapsed, nu_dt = self._advance_numpy(target, lam)
+        self.time += elapsed
+        temps, a2 = species_moments(self.u, st.offsets, st.counts, st.mixture.masses)
+        t_end = float(np.dot(st.counts, temps) / st.n)
+        self.k += 1
+        self._record(self.k, temps, a2, zeta=-math.log(t_end) / nu_dt)
+
+
+    def _advance_numpy(self, target: float, lam: float) -> tuple[float, float]:
+        st = self.setup
+        temp, nu_dt, elapsed = 1.0, 0.0, 0.0
+        scale = 2.0 / (st.n * st.mixture.d)
         while self.collisions < target:
             nc, de = substep(self.u, st.offsets, st.counts, st.types, self.omega_max,
                              self.carry, self.dtau, self.rng, self.mark)
@@ -236,11 +276,8 @@ class _Replica:
             new = temp + scale * de
             nu_dt += self.dtau * st.nu_factor * 0.5 * (math.sqrt(temp) + math.sqrt(max(new, 0.0)))
             temp = new
-            self.time += self.dtau / lam
-        temps, a2 = species_moments(self.u, st.offsets, st.counts, st.mixture.masses)
-        t_end = float(np.dot(st.counts, temps) / st.n)
-        self.k += 1
-        self._record(self.k, temps, a2, zeta=-math.log(t_end) / nu_dt)
+            elapsed += self.dtau / lam
+        return elapsed, nu_dt
 
 
 class _StopFlag:
@@ -300,12 +337,13 @@ def simulate(
     seed: int = 1,
     T0=None,
     *,
-    substep: float = 0.01,
+    substep: float = 0.003,
     sample_every: float = 0.5,
     checkpoint: str | Path | None = None,
     resume: bool = False,
     checkpoint_interval: float = 30.0,
     progress: Callable[[float], None] | None = None,
+    backend: str = "auto",
 ) -> DsmcResult:
     """Homogeneous DSMC of the Enskog-Boltzmann equation (3.1) for a mixture (review Sec. 4.1).
 
@@ -322,7 +360,8 @@ def simulate(
     file and ends with the same numbers as an uninterrupted run. ``progress(fraction)`` is called
     after every sample. Same seed, same numbers.
     """
-    setup = _make_setup(mixture, particles, collisions_per_particle, T0, substep, sample_every)
+    setup = _make_setup(mixture, particles, collisions_per_particle, T0, substep, sample_every,
+                        backend)
     replicas = _check_int("replicas", replicas, 1)
     seed = _check_int("seed", seed, 0)
     config = _config(setup, replicas, seed)
@@ -357,6 +396,8 @@ def simulate(
                     last_save = now
             finished.append({k: getattr(rep, k) for k in _SERIES_KEYS} | {
                 "collisions": np.asarray(rep.collisions)})
+    if ckpt is not None and ckpt.exists():
+        ckpt.unlink()  # the run is complete: a checkpoint now exists only for unfinished runs
     series = {k: np.stack([f[k] for f in finished]) for k in _SERIES_KEYS}
     return DsmcResult(
         config=config,

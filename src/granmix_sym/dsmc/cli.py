@@ -1,0 +1,182 @@
+"""`granmix dsmc`: the homogeneous DSMC from the command line (review Sec. 4.1).
+
+`register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
+``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
+``python -m granmix_sym.dsmc.cli --masses 1 1 --diameters 1 1 --fractions .5 .5 --alpha .8``.
+Exit codes: 0 done, 2 bad input, 130 interrupted (checkpoint written when --output is given).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from granmix_sym.chi import PHI_MAX
+from granmix_sym.dsmc.simulate import simulate, species_counts
+from granmix_sym.mixture import Mixture
+
+
+def checkpoint_path(output: str | Path) -> Path:
+    """Checkpoint file of a run whose result goes to `output`."""
+    output = Path(output)
+    return output.with_name(output.name + ".checkpoint")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of the dsmc subcommand."""
+    p.add_argument("--masses", type=float, nargs="+", required=True, help="m_i, one per species")
+    p.add_argument("--diameters", type=float, nargs="+", required=True, help="sigma_i")
+    p.add_argument("--fractions", type=float, nargs="+", required=True, help="x_i, sum 1")
+    p.add_argument("--alpha", type=float, help="common coefficient of restitution in [0, 1]")
+    p.add_argument("--alpha-matrix", type=float, nargs="+", metavar="A_IJ",
+                   help="s*s restitution coefficients alpha_ij, row-major (instead of --alpha)")
+    p.add_argument("--phi", type=float, default=0.0, help="solid volume fraction (0: dilute)")
+    p.add_argument("--dim", type=int, default=3, help="dimension d (2 or 3)")
+    p.add_argument("--particles", type=int, default=100000, help="particles per replica")
+    p.add_argument("--collisions-per-particle", type=float, default=200.0,
+                   help="run length in collisions per particle")
+    p.add_argument("--replicas", type=int, default=5, help="independent replicas")
+    p.add_argument("--seed", type=int, default=1, help="random seed (>= 0)")
+    p.add_argument("--output", help="write the result (.npz) here; checkpoints go beside it")
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoint of --output")
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the `dsmc` subcommand to an argparse subparsers object."""
+    p = subparsers.add_parser("dsmc", help="homogeneous DSMC of the HCS (review Sec. 4.1)",
+                              description=__doc__.splitlines()[0])
+    add_arguments(p)
+    p.set_defaults(func=lambda args: run(args, p))
+    return p
+
+
+def _mixture(args, parser) -> Mixture:
+    s = len(args.masses)
+    if len(args.diameters) != s or len(args.fractions) != s:
+        parser.error(f"--masses, --diameters and --fractions need one value per species "
+                     f"(got {s}, {len(args.diameters)}, {len(args.fractions)})")
+    if (args.alpha is None) == (args.alpha_matrix is None):
+        parser.error("give exactly one of --alpha A or --alpha-matrix (s*s values)")
+    if args.alpha_matrix is not None:
+        if len(args.alpha_matrix) != s * s:
+            parser.error(f"--alpha-matrix needs s*s = {s * s} values, got {len(args.alpha_matrix)}")
+        alpha = np.array(args.alpha_matrix).reshape(s, s)
+        name = "--alpha-matrix"
+    else:
+        alpha = np.array(args.alpha)
+        name = "--alpha"
+    if not np.all(np.isfinite(alpha)) or np.any(alpha < 0) or np.any(alpha > 1):
+        parser.error(f"{name} must lie in [0, 1] (coefficients of restitution), "
+                     f"got {alpha.tolist()}")
+    if args.dim not in (2, 3):
+        parser.error(f"--dim must be 2 or 3, got {args.dim}")
+    if not (math.isfinite(args.phi) and 0.0 <= args.phi < PHI_MAX[args.dim]):
+        parser.error(f"--phi must lie in [0, {PHI_MAX[args.dim]:.4f}) for --dim {args.dim}, "
+                     f"got {args.phi}")
+    try:
+        return Mixture(args.masses, args.diameters, args.fractions, alpha, args.phi, args.dim)
+    except ValueError as exc:
+        parser.error(str(exc))
+
+
+def _check_counts(args, parser, mixture: Mixture) -> None:
+    if args.particles < 2 * mixture.s:
+        parser.error(f"--particles must be >= 2 per species ({2 * mixture.s}), "
+                     f"got {args.particles}")
+    if not (math.isfinite(args.collisions_per_particle) and args.collisions_per_particle > 0):
+        parser.error(f"--collisions-per-particle must be > 0, got {args.collisions_per_particle}")
+    if args.replicas < 1:
+        parser.error(f"--replicas must be >= 1, got {args.replicas}")
+    if args.seed < 0:
+        parser.error(f"--seed must be >= 0, got {args.seed}")
+    if args.resume and args.output is None:
+        parser.error("--resume needs --output (the checkpoint lives beside it)")
+    counts = species_counts(mixture.fractions, args.particles)
+    if counts.min() < 2:
+        need = math.ceil(2.0 / float(np.min(mixture.fractions)))
+        parser.error(f"--particles {args.particles} gives species {int(np.argmin(counts)) + 1} "
+                     f"only {int(counts.min())} particles; every species needs >= 2 "
+                     f"(--particles >= {need})")
+
+
+class ProgressBar:
+    """A stderr progress bar that appears once a run has lasted more than a second."""
+
+    def __init__(self, stream=sys.stderr, delay: float = 1.0, every: float = 0.2):
+        self.stream, self.delay, self.every = stream, delay, every
+        self.start = time.perf_counter()
+        self.last = -math.inf
+        self.shown = False
+
+    def __call__(self, fraction: float) -> None:
+        now = time.perf_counter()
+        elapsed = now - self.start
+        if elapsed < self.delay or (now - self.last < self.every and fraction < 1.0):
+            return
+        self.last = now
+        filled = int(30 * fraction)
+        eta = elapsed * (1.0 - fraction) / max(fraction, 1e-9)
+        self.stream.write(f"\rdsmc [{'#' * filled}{'.' * (30 - filled)}] {100 * fraction:5.1f}% "
+                          f"{elapsed:6.1f} s, ~{eta:.0f} s left ")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _summary(res) -> str:
+    lines = [f"species counts {res.counts.tolist()}, {res.collisions} collisions in "
+             f"{res.wall_time_s:.1f} s; stationary from "
+             f"{res.cut_collisions_per_particle:.1f} collisions per particle"]
+    for i in range(res.counts.size):
+        lines.append(f"  T_{i + 1}/T = {res.gamma_mean[i]:.5f} +- {res.gamma_stderr[i]:.5f}   "
+                     f"a2_{i + 1} = {res.a2_mean[i]:+.5f} +- {res.a2_stderr[i]:.5f}")
+    lines.append(f"  zeta* = {res.zeta_mean:.5f} +- {res.zeta_stderr:.5f}")
+    if not res.stationary_ok:
+        lines.append("  warning: no stationary part found in the first half; run longer")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    """Run the dsmc subcommand for parsed arguments; returns the exit code."""
+    mixture = _mixture(args, parser)
+    _check_counts(args, parser, mixture)
+    ckpt = checkpoint_path(args.output) if args.output else None
+    bar = ProgressBar()
+    try:
+        res = simulate(mixture, args.particles, args.collisions_per_particle, args.replicas,
+                       args.seed, checkpoint=ckpt, resume=args.resume, progress=bar)
+    except KeyboardInterrupt:
+        bar.close()
+        where = f"; checkpoint in {ckpt}, continue with --resume" if ckpt else ""
+        print(f"dsmc: interrupted{where}", file=sys.stderr)
+        return 130
+    except ValueError as exc:
+        bar.close()
+        parser.error(str(exc))
+    bar.close()
+    if args.output:
+        res.save(args.output)
+    print(json.dumps(res.to_dict()) if args.json else _summary(res))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Standalone entry point: python -m granmix_sym.dsmc.cli [options]."""
+    parser = argparse.ArgumentParser(prog="granmix dsmc", description=__doc__.splitlines()[0])
+    add_arguments(parser)
+    return run(parser.parse_args(argv), parser)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
