@@ -4,7 +4,8 @@
 * op counts per kernel before and after the module's CSE (from generated/MANIFEST.json);
 * `import granmix_sym` time, and that SymPy is not imported;
 * collision_integrals throughput for 1e6 binary and ternary mixtures against
-  sympy.lambdify (NumPy backend, no CSE) of the derivations' expressions in the same run.
+  sympy.lambdify (NumPy backend, no CSE) of the derivations' expressions in the same run
+  (lambdify timed on the first 1e5 of them: it takes minutes on 1e6).
 """
 
 from __future__ import annotations
@@ -21,9 +22,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _run(args: list[str]) -> float:
+def _run(args: list[str], cwd: Path = ROOT) -> float:
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, *args], cwd=ROOT, check=True, capture_output=True)
+    subprocess.run([sys.executable, *args], cwd=cwd, check=True, capture_output=True)
     return time.perf_counter() - t0
 
 
@@ -48,8 +49,9 @@ def generation_section() -> list[str]:
 
 
 def import_section() -> list[str]:
-    base = min(_run(["-c", "pass"]) for _ in range(5))
-    imp = min(_run(["-c", "import granmix_sym"]) for _ in range(5))
+    elsewhere = Path(tempfile.gettempdir())  # not the repo root: as a user's script would
+    base = min(_run(["-c", "pass"], elsewhere) for _ in range(5))
+    imp = min(_run(["-c", "import granmix_sym"], elsewhere) for _ in range(5))
     probe = subprocess.run(
         [sys.executable, "-c", "import sys, granmix_sym, granmix_sym.integrals;"
          "print('sympy' in sys.modules)"], capture_output=True, text=True, check=True)
@@ -96,21 +98,24 @@ def throughput_section() -> list[str]:
     rng = np.random.default_rng(0)
     lines = [
         "",
-        "| batch | collision_integrals | evaluations/s | lambdify (no CSE) | ratio |",
-        "| --- | ---: | ---: | ---: | ---: |",
+        "| batch | collision_integrals | mixtures/s | lambdify (no CSE), 1e5 | mixtures/s "
+        "| ratio |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
     for s in (2, 3):
-        n = 1_000_000
+        n, n_ref = 1_000_000, 100_000
         mix, g = _mixtures(n, s, rng)
         t0 = time.perf_counter()
         ci = collision_integrals(mix, g)
         ours = time.perf_counter() - t0
+        sub = _mixtures(n_ref, s, np.random.default_rng(0))
         t0 = time.perf_counter()
-        ref = _lambdified_integrals(mix, g, funcs)
+        ref = _lambdified_integrals(*sub, funcs)
         theirs = time.perf_counter() - t0
-        assert np.allclose(ref["zeta0_pair"], ci.zeta0, rtol=1e-12)
-        lines.append(f"| 1e6 mixtures, s = {s} | {ours:.2f} s | {n / ours:.3g} | "
-                     f"{theirs:.2f} s | {theirs / ours:.1f}x |")
+        assert np.allclose(ref["zeta0_pair"], collision_integrals(*sub).zeta0, rtol=1e-12)
+        rate, rate_ref = n / ours, n_ref / theirs
+        lines.append(f"| 1e6 mixtures, s = {s} | {ours:.2f} s | {rate:.3g} | {theirs:.2f} s | "
+                     f"{rate_ref:.3g} | {rate / rate_ref:.1f}x |")
     lines.append("")
     lines.append("Both columns evaluate every output of the five modules (values and "
                  "theta-derivatives) on (n, s, s) pair arrays and sum over partners.")

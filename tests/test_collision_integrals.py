@@ -131,3 +131,15 @@ def test_runtime_import_is_free_of_sympy():
     code = ("import sys, granmix_sym; from granmix_sym.integrals import collision_integrals; "
             "assert 'sympy' not in sys.modules, 'sympy imported'")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_chunked_evaluation_is_bit_for_bit():
+    from granmix_sym.kernels import evaluate
+
+    rng = np.random.default_rng(3)
+    args = [rng.uniform(0.2, 5, (3, 7001)), rng.uniform(0.2, 5, 7001),
+            rng.uniform(0.1, 0.9, (3, 1)), 0.8]
+    whole = Lambda.evaluate(*args, 3)
+    parts = evaluate(Lambda, *args, 3, chunk=1000)
+    for name in Lambda.OUTPUTS:
+        np.testing.assert_array_equal(parts[name], whole[name])

@@ -21,6 +21,7 @@ from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import xi as _xi
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.generated import zeta1 as _zeta1
+from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
 
 
@@ -96,11 +97,11 @@ def collision_integrals(mixture: Mixture, gamma) -> CollisionIntegrals:
     """
     g = mixture.check_gamma(gamma)
     p = pair_args(mixture, mixture.theta(g))
-    z0 = _zeta0.evaluate(*p.args())
-    z1 = _zeta1.evaluate(*p.args())
-    lam = _Lambda.evaluate(*p.args())
-    om = _omega.evaluate(*p.args())
-    xi = _xi.evaluate(*p.args())
+    z0 = evaluate(_zeta0, *p.args())
+    z1 = evaluate(_zeta1, *p.args())
+    lam = evaluate(_Lambda, *p.args())
+    om = evaluate(_omega, *p.args())
+    xi = evaluate(_xi, *p.args())
     ratio = g[..., :, None] / g[..., None, :]
     return CollisionIntegrals(
         zeta0=np.sum(p.weight * z0["zeta0_pair"], axis=-1),
