@@ -156,6 +156,11 @@ X, Y = sp.symbols("x y", positive=True)
         (X ** sp.Rational(-1, 2), "1/np.sqrt(x)"),
         (X ** sp.Rational(-3, 2), "1/(x*np.sqrt(x))"),
         (Y / X ** sp.Rational(3, 2), "y/(x*np.sqrt(x))"),
+        # a negative product keeps its half-integer-power denominator in parentheses
+        (-Y / X ** sp.Rational(3, 2), "-y/(x*np.sqrt(x))"),
+        (-2 * Y / X ** sp.Rational(5, 2), "-2*y/(x**2*np.sqrt(x))"),
+        (-(X ** sp.Rational(3, 2)), "-x*np.sqrt(x)"),
+        (-X, "-x"),
         (Y * X ** sp.Rational(3, 2), "(x*np.sqrt(x))*y"),
         (X**3, "x**3"),
         (X**-2, "1/x**2"),

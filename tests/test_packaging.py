@@ -19,6 +19,10 @@ def test_wheel_contains_and_imports_the_generated_kernels(tmp_path):
                     "-q", "-w", str(tmp_path), str(ROOT)], check=True, capture_output=True)
     (wheel,) = tmp_path.glob("granmix_sym-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
+    for init in (ROOT / "src").rglob("__init__.py"):
+        assert str(init.relative_to(ROOT / "src")) in names, f"{init} missing from the wheel"
+    for module in (ROOT / "src" / "granmix_sym").rglob("*.py"):
+        assert str(module.relative_to(ROOT / "src")) in names, f"{module} missing from the wheel"
     for kernel in ("zeta0", "zeta1", "Lambda", "omega", "xi"):
         assert f"granmix_sym/generated/{kernel}.py" in names
     assert "granmix_sym/generated/MANIFEST.json" in names

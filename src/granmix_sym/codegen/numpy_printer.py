@@ -64,6 +64,18 @@ class _KernelPrinting:
             return f"1/{numerator}" if len(factors) == 1 else f"1/({numerator})"
         return numerator
 
+    def _print_Mul(self, expr: sp.Mul) -> str:
+        # SymPy gives a negative product the precedence of Add and parenthesizes its
+        # denominator against that level; a denominator that prints as a product (a
+        # half-integer power, x**(3/2) -> x*np.sqrt(x)) would then escape its parentheses:
+        # -a/b**(3/2) -> -a/b*np.sqrt(b). Print the sign, then the positive product.
+        if expr.as_coeff_Mul()[0].is_negative:
+            positive = -expr
+            if isinstance(positive, sp.Mul):
+                return "-" + super()._print_Mul(positive)
+            return "-" + self.parenthesize(positive, PRECEDENCE["Mul"], strict=True)
+        return super()._print_Mul(expr)
+
     def parenthesize(self, item: sp.Basic, level: float, strict: bool = False) -> str:
         """Like SymPy's, but knows that a power may print as a product or a quotient."""
         prec = _precedence(item)
