@@ -1,0 +1,84 @@
+"""Transport benchmark (issue 5): all transport coefficients, HCS solve included, batched.
+
+1e5 random binary and 1e5 random ternary dense (d = 3) mixtures, Maxwellian HCS, in one
+batched call each of granmix_sym.transport.transport_coefficients (eta, eta_b, varpi, zeta_U
+and their ingredients), plus diffusion (D, D^T; dilute theory) of the same mixtures at phi = 0.
+The straightforward implementation is the same library called once per mixture (no batch
+axis), timed on a few hundred mixtures in the same run. Times are CPU time of this process
+(time.process_time, best of three): the machine is shared, NumPy runs single-threaded here.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from granmix_sym import Mixture
+from granmix_sym.hcs import hcs
+from granmix_sym.transport import diffusion, transport_coefficients
+
+N = 100_000
+N_LOOP = 200
+
+
+def _mixtures(s: int, n: int, phi: bool, seed: int) -> Mixture:
+    rng = np.random.default_rng(seed)
+    m = rng.uniform(0.2, 5.0, (n, s))
+    sig = rng.uniform(0.5, 2.0, (n, s))
+    x = rng.uniform(0.1, 1.0, (n, s))
+    a = rng.uniform(0.5, 1.0, (n, s, s))
+    a = (a + np.swapaxes(a, -1, -2)) / 2
+    return Mixture(m, sig, x / x.sum(-1, keepdims=True), a,
+                   phi=rng.uniform(0.05, 0.4, n) if phi else 0.0, d=3)
+
+
+def _best(f, repeat: int = 3) -> float:
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.process_time()
+        f()
+        best = min(best, time.process_time() - t0)
+    return best
+
+
+def _one(mix: Mixture, k: int) -> Mixture:
+    return Mixture(mix.masses[k], mix.diameters[k], mix.fractions[k], mix.alpha[k],
+                   phi=float(mix.phi[k]), d=mix.d)
+
+
+def _rows(s: int) -> list[str]:
+    dense = _mixtures(s, N, True, seed=s)
+    dilute = _mixtures(s, N, False, seed=s)
+    t_hcs = _best(lambda: hcs(dense, approximation="maxwellian")) / N
+    t_all = _best(lambda: transport_coefficients(dense)) / N
+    t_diff = _best(lambda: diffusion(dilute)) / N
+    singles = [_one(dense, k) for k in range(N_LOOP)]
+    t_loop = _best(lambda: [transport_coefficients(m) for m in singles], repeat=1) / N_LOOP
+    result = transport_coefficients(dense)
+    finite = np.all(np.isfinite(result.shear.eta)) and np.all(np.isfinite(result.bulk.varpi))
+    return [f"| {s} | {1e6 * t_hcs:.2f} | {1e6 * t_all:.2f} | {1e6 * t_diff:.2f} | "
+            f"{1e6 * t_loop:.0f} | {t_loop / t_all:.0f}x | {'yes' if finite else 'NO'} |"]
+
+
+def main() -> str:
+    """The markdown section of bench/REPORT.md."""
+    lines = [
+        "## Transport coefficients (issue 5)",
+        "",
+        f"{N} random dense mixtures (d = 3, phi in [0.05, 0.4], alpha_ij in [0.5, 1]) per row, "
+        "Maxwellian HCS; CPU time per mixture in microseconds.",
+        "",
+        "| s | HCS only | HCS + eta, eta_b, varpi, zeta_U (batched) | diffusion D, D^T, "
+        "HCS included (dilute, batched) | same, one mixture per call | batch speed-up | "
+        "all finite |",
+        "| ---: | ---: | ---: | ---: | ---: | ---: | :---: |",
+    ]
+    for s in (2, 3):
+        lines += _rows(s)
+    lines += ["", "Target: <= 5 us per binary mixture for the full set (HCS included)."]
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    print(main())

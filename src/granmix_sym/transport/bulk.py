@@ -1,0 +1,107 @@
+"""Bulk viscosity, first-order partial temperatures and the first-order cooling rate (Sec. 7).
+
+Reduced units: varpi_i = T varpi_i* / nu (Eq. 7.19, nu = n sigma_bar^(d-1) v_th; sigma_bar =
+sigma_12 for s = 2), eta_b = (n T / nu) eta_b*, A_i reported as A_i / (n_i T).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from granmix_sym.generated import gradient_source as _source
+from granmix_sym.generated import omega as _omega
+from granmix_sym.generated import transfer as _transfer
+from granmix_sym.generated import xi as _xi
+from granmix_sym.mixture import Mixture
+from granmix_sym.transport._common import Context, diag, largest, rowsum, solve_constrained, total
+from granmix_sym.transport.sensitivity import State, hcs_state, phi_direction, response
+
+
+@dataclass(frozen=True)
+class BulkViscosity:
+    """First-order partial temperatures and bulk viscosity of a mixture (review Sec. 7).
+
+    p_star (...)        p / (n T), Eq. 3.5
+    zeta10 (...)        zeta^(1,0), Eq. 7.7
+    A (..., s)          A_i / (n_i T), Eq. 7.12 (corrected: see docs/transport.md)
+    varpi (..., s)      varpi_i*, W_i moments of Eq. 7.3 with Eq. 7.18, any s (Eq. 7.19 for s = 2)
+    eta_b_prime (...)   eta_b'*, Eqs. 7.14 / 7.17
+    eta_b_second (...)  eta_b''*, Eq. 7.15
+    eta_b (...)         eta_b* = eta_b'* + eta_b''*, Eq. 7.13
+    zeta11 (...)        zeta^(1,1) = sum_i xi_i* varpi_i*, Eqs. 7.4, 7.26
+    zeta_U (...)        zeta^(1,0) + zeta^(1,1), Eq. 7.9
+    dgamma_dphi (..., s) d gamma_i / d phi at fixed composition (implicit differentiation)
+    gamma (..., s), zeta (...): the HCS state used (Eq. 6.1); converged (...): whether the
+    HCS solve converged for that element (the coefficients are meaningless where it did not)
+    """
+
+    p_star: np.ndarray
+    zeta10: np.ndarray
+    A: np.ndarray
+    varpi: np.ndarray
+    eta_b_prime: np.ndarray
+    eta_b_second: np.ndarray
+    eta_b: np.ndarray
+    zeta11: np.ndarray
+    zeta_U: np.ndarray
+    dgamma_dphi: np.ndarray
+    gamma: np.ndarray
+    zeta: np.ndarray
+    converged: np.ndarray
+
+
+def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian") -> BulkViscosity:
+    """varpi_i*, eta_b*, zeta_U and their ingredients (review Eqs. 3.5, 7.7, 7.9-7.19).
+
+    The W_i moments of Eq. 7.3 with D_i = f_iM W_i varpi_i / T_i (Eq. 7.18) give, for any s,
+      sum_j [omega_ij + delta_ij zeta0*/2 + gamma_i xi_j] varpi_j* = B_i,
+      B_i = gamma_i [(2/d)(1 - p*) - zeta^(1,0)] - phi d gamma_i/d phi - A_i/(d^2 n_i T),
+    solved with the equation of the most abundant species replaced by sum_i x_i varpi_i* = 0
+    (Eq. 7.11, implied by the others; for s = 2 this is the review's elimination). The HCS
+    gamma_i come from ``granmix_sym.hcs(mixture, approximation)``.
+    """
+    state = hcs_state(mixture, approximation)
+    return bulk_from_state(Context(mixture, state.gamma), state, approximation)
+
+
+def eta_b_prime(ctx: Context) -> np.ndarray:
+    """eta_b'* of Eqs. 7.14 / 7.17 (Maxwellians at the context's gamma; computed once)."""
+    if "eta_b_prime" not in ctx.memo:
+        xx = ctx.x[..., :, None] * ctx.x[..., None, :]
+        ctx.memo["eta_b_prime"] = ctx.density**2 * total(
+            xx * ctx.c_d1 * ctx.gamma[..., :, None] * ctx.kernel(_transfer)["etab1_pair"])
+    return ctx.memo["eta_b_prime"]
+
+
+def bulk_from_state(ctx: Context, state: State, approximation: str) -> BulkViscosity:
+    """bulk_viscosity at a given HCS state and its Context."""
+    gamma, zeta, x, d, s = state.gamma, state.zeta, ctx.x, ctx.d, ctx.s
+    tr, src = ctx.kernel(_transfer), ctx.kernel(_source)
+    n = ctx.density
+    xx_g = x[..., :, None] * x[..., None, :] * gamma[..., :, None]
+    p_star = 1.0 + n * total(xx_g * ctx.c_d * tr["p_pair"])
+    zeta10 = n * total(xx_g * ctx.c_d * src["zeta10_pair"])
+    a_red = n[..., None] * gamma * rowsum(x[..., None, :] * ctx.c_d * src["A_pair"])
+    dphi = response(ctx, state, approximation, *phi_direction(ctx)).dgamma[..., 0]
+    phi = np.asarray(ctx.mixture.phi)[..., None]
+    rhs = gamma * (2.0 / d * (1.0 - p_star) - zeta10)[..., None] - phi * dphi - a_red
+    om = ctx.kernel(_omega)
+    ratio = gamma[..., :, None] / gamma[..., None, :]
+    omega = diag(rowsum(ctx.w * om["omega_self"])) + ctx.w * ratio * om["omega_partner"]
+    xi = x * rowsum(ctx.w * ctx.kernel(_xi)["xi_pair"])
+    matrix = (omega + 0.5 * zeta[..., None, None] * np.eye(s)
+              + gamma[..., :, None] * xi[..., None, :])
+    varpi = solve_constrained(matrix, rhs, x, largest(x))
+    zeta11 = rowsum(xi * varpi)
+    prime = eta_b_prime(ctx)
+    second = n * total(x[..., :, None] * x[..., None, :] * ctx.c_d
+                       * (tr["etab2_self"] * varpi[..., :, None]
+                          + tr["etab2_partner"] * varpi[..., None, :]))
+    return BulkViscosity(
+        p_star=p_star, zeta10=zeta10, A=d**2 * a_red, varpi=varpi,
+        eta_b_prime=prime, eta_b_second=second, eta_b=prime + second,
+        zeta11=zeta11, zeta_U=zeta10 + zeta11, dgamma_dphi=dphi, gamma=gamma, zeta=zeta,
+        converged=state.converged,
+    )

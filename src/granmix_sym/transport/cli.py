@@ -1,0 +1,145 @@
+"""`granmix transport`: Navier-Stokes transport coefficients from the command line (Secs. 5-7).
+
+`register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
+``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
+``python -m granmix_sym.transport.cli --masses 2 1 --diameters 1 1 --fractions .5 .5 --alpha .8``.
+Every coefficient is reduced as in docs/transport.md. Exit codes: 0 done, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import numpy as np
+
+from granmix_sym.chi import PHI_MAX
+from granmix_sym.mixture import Mixture
+from granmix_sym.transport.bulk import bulk_viscosity
+from granmix_sym.transport.diffusion import diffusion
+from granmix_sym.transport.sensitivity import APPROXIMATIONS
+from granmix_sym.transport.shear import shear_viscosity
+
+QUANTITIES = ("D", "DT", "eta", "eta_b", "varpi", "zeta_U")
+DILUTE_ONLY = ("D", "DT")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of the transport subcommand (the mixture options are those of `granmix hcs`)."""
+    p.add_argument("--masses", type=float, nargs="+", required=True,
+                   help="m_i > 0, one per species (only ratios matter)")
+    p.add_argument("--diameters", type=float, nargs="+", required=True,
+                   help="sigma_i > 0, one per species (only ratios matter)")
+    p.add_argument("--fractions", type=float, nargs="+", required=True,
+                   help="mole fractions x_i >= 0 summing to 1 (0: exact tracer)")
+    p.add_argument("--alpha", type=float, help="common coefficient of restitution in [0, 1]")
+    p.add_argument("--alpha-matrix", type=float, nargs="+", metavar="A_IJ",
+                   help="s*s symmetric restitution coefficients in [0, 1], row-major "
+                        "(instead of --alpha)")
+    p.add_argument("--phi", type=float, default=0.0,
+                   help="solid volume (d=3) or area (d=2) fraction in [0, densest packing); "
+                        "D and DT need 0")
+    p.add_argument("--dim", type=int, default=3, help="dimension d: 2 or 3 (default 3)")
+    p.add_argument("--approximation", default="maxwellian", choices=APPROXIMATIONS,
+                   help="HCS approximation giving gamma_i (default maxwellian, Eq. 6.1)")
+    p.add_argument("--quantities", default="eta,eta_b,varpi,zeta_U",
+                   help=f"comma-separated subset of {','.join(QUANTITIES)} "
+                        "(default eta,eta_b,varpi,zeta_U; D and DT for dilute mixtures)")
+    p.add_argument("--equipartition", action="store_true",
+                   help="gamma_i = 1 instead of the HCS values (D, DT, eta only)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the `transport` subcommand to an argparse subparsers object."""
+    p = subparsers.add_parser("transport", help="transport coefficients (review Secs. 5-7)",
+                              description=__doc__.splitlines()[0])
+    add_arguments(p)
+    p.set_defaults(func=lambda args: run(args, p))
+    return p
+
+
+def _mixture(args, parser) -> Mixture:
+    s = len(args.masses)
+    if len(args.diameters) != s or len(args.fractions) != s:
+        parser.error(f"--masses, --diameters and --fractions need one value per species "
+                     f"(got {s}, {len(args.diameters)}, {len(args.fractions)})")
+    if (args.alpha is None) == (args.alpha_matrix is None):
+        parser.error("give exactly one of --alpha A or --alpha-matrix (s*s values)")
+    if args.alpha_matrix is not None and len(args.alpha_matrix) != s * s:
+        parser.error(f"--alpha-matrix needs s*s = {s * s} values, got {len(args.alpha_matrix)}")
+    alpha = (np.array(args.alpha_matrix).reshape(s, s) if args.alpha_matrix is not None
+             else np.array(args.alpha))
+    if args.dim not in (2, 3):
+        parser.error(f"--dim must be 2 or 3, got {args.dim}")
+    if not (math.isfinite(args.phi) and 0.0 <= args.phi < PHI_MAX[args.dim]):
+        parser.error(f"--phi must lie in [0, {PHI_MAX[args.dim]:.4f}) for --dim {args.dim}, "
+                     f"got {args.phi}")
+    try:
+        return Mixture(args.masses, args.diameters, args.fractions, alpha, args.phi, args.dim)
+    except ValueError as exc:
+        parser.error(str(exc))
+
+
+def _quantities(args, parser, mixture: Mixture) -> list[str]:
+    wanted = [q.strip() for q in args.quantities.split(",") if q.strip()]
+    unknown = [q for q in wanted if q not in QUANTITIES]
+    if unknown or not wanted:
+        parser.error(f"--quantities must be a comma-separated subset of {','.join(QUANTITIES)}, "
+                     f"got {args.quantities!r}")
+    if not mixture.dilute and any(q in DILUTE_ONLY for q in wanted):
+        parser.error("--quantities D and DT need --phi 0 (dilute diffusion, review Sec. 6)")
+    if args.equipartition and any(q in ("eta_b", "varpi", "zeta_U") for q in wanted):
+        parser.error("--equipartition applies to D, DT and eta only")
+    return wanted
+
+
+def compute(mixture: Mixture, wanted: list[str], approximation: str,
+            equipartition: bool) -> dict[str, object]:
+    """The requested coefficients as JSON-ready lists/floats."""
+    out: dict[str, object] = {}
+    if "D" in wanted or "DT" in wanted:
+        r = diffusion(mixture, equipartition=equipartition, approximation=approximation)
+        out.update({k: getattr(r, k).tolist() for k in ("D", "DT") if k in wanted})
+    if "eta" in wanted:
+        out["eta"] = float(shear_viscosity(mixture, equipartition=equipartition,
+                                           approximation=approximation).eta)
+    if any(q in wanted for q in ("eta_b", "varpi", "zeta_U")):
+        b = bulk_viscosity(mixture, approximation=approximation)
+        out.update({k: np.asarray(getattr(b, k)).tolist()
+                    for k in ("eta_b", "varpi", "zeta_U") if k in wanted})
+    return {k: out[k] for k in wanted}
+
+
+def _table(values: dict[str, object]) -> str:
+    lines = []
+    for name, value in values.items():
+        arr = np.atleast_1d(np.asarray(value, dtype=float))
+        lines.append(f"{name + '*':8s} " + "  ".join(f"{v: .10g}" for v in arr.ravel()))
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    """Run the transport subcommand for parsed arguments; returns the exit code."""
+    mixture = _mixture(args, parser)
+    wanted = _quantities(args, parser, mixture)
+    try:
+        values = compute(mixture, wanted, args.approximation, args.equipartition)
+    except ValueError as exc:
+        parser.error(str(exc))
+    print(json.dumps(values) if args.json else _table(values))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Standalone entry point: python -m granmix_sym.transport.cli [options]."""
+    parser = argparse.ArgumentParser(prog="granmix transport",
+                                     description=__doc__.splitlines()[0])
+    add_arguments(parser)
+    return run(parser.parse_args(argv), parser)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

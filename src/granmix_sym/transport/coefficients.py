@@ -1,0 +1,33 @@
+"""All transport coefficients of a mixture in one call, sharing the HCS solve and the kernels."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from granmix_sym.mixture import Mixture
+from granmix_sym.transport._common import Context
+from granmix_sym.transport.bulk import BulkViscosity, bulk_from_state
+from granmix_sym.transport.diffusion import Diffusion, diffusion_from_state
+from granmix_sym.transport.sensitivity import hcs_state
+from granmix_sym.transport.shear import ShearViscosity, shear_from_state
+
+
+@dataclass(frozen=True)
+class TransportCoefficients:
+    """bulk (Sec. 7), shear (eta*) and, for dilute mixtures, diffusion (Sec. 6; else None)."""
+
+    bulk: BulkViscosity
+    shear: ShearViscosity
+    diffusion: Diffusion | None
+
+
+def transport_coefficients(mixture: Mixture,
+                           approximation: str = "maxwellian") -> TransportCoefficients:
+    """bulk_viscosity, shear_viscosity and (dilute) diffusion with one HCS solve (Eq. 6.1)."""
+    state = hcs_state(mixture, approximation)
+    ctx = Context(mixture, state.gamma)
+    return TransportCoefficients(
+        bulk=bulk_from_state(ctx, state, approximation),
+        shear=shear_from_state(ctx, state),
+        diffusion=diffusion_from_state(ctx, state, approximation) if mixture.dilute else None,
+    )

@@ -1,0 +1,199 @@
+"""The HCS state of the transport solvers and its exact parameter derivatives.
+
+The zeroth-order distributions are Maxwellians at the HCS temperature ratios gamma_i (Eq. 6.1)
+of the chosen approximation of the HCS solver. Transport needs derivatives of gamma_i and of
+the cooling rate zeta* with respect to the density (phi d gamma_i/d phi, Eq. 7.19) and the
+composition (d gamma_1/d x_1, d zeta_0*/d x_1, Eqs. 6.4-6.5). They come from implicit
+differentiation of the HCS conditions (Eq. 3.11, sum_i x_i gamma_i = 1 and, for the Sonine
+approximations, the linear a2 systems 3.21 / 3.24) with the generated theta-derivative kernels:
+d y = -(dR/dy)^(-1) dR/dp, y = (ln gamma, a2). No finite differences.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from granmix_sym.chi import moment, sigma_pair
+from granmix_sym.generated import Lambda as _Lambda
+from granmix_sym.generated import zeta0 as _zeta0
+from granmix_sym.generated import zeta1 as _zeta1
+from granmix_sym.hcs import APPROXIMATIONS, hcs
+from granmix_sym.mixture import Mixture
+from granmix_sym.transport._common import Context, diag, largest, rowsum, solve
+
+
+@dataclass(frozen=True)
+class State:
+    """HCS solution used as the Chapman-Enskog reference: gamma, a2 (..., s), zeta* (...)."""
+
+    gamma: np.ndarray
+    a2: np.ndarray
+    zeta: np.ndarray
+    converged: np.ndarray
+
+
+def check_approximation(approximation: str) -> str:
+    """Validate an approximation name (those of the HCS solver)."""
+    if approximation not in APPROXIMATIONS:
+        raise ValueError(f"approximation must be one of {APPROXIMATIONS}, got {approximation!r}")
+    return approximation
+
+
+def hcs_state(mixture: Mixture, approximation: str = "maxwellian") -> State:
+    """The HCS temperature ratios, a2 and cooling rate of granmix_sym.hcs (review Sec. 3)."""
+    result = hcs(mixture, approximation=check_approximation(approximation))
+    return State(np.asarray(result.gamma, dtype=float), np.asarray(result.a2, dtype=float),
+                 np.asarray(result.zeta, dtype=float), np.asarray(result.converged))
+
+
+def dchi_dphi(mixture: Mixture) -> np.ndarray:
+    """d chi_ij / d phi at fixed composition (derivative of Eq. 3.25 for d = 3, 7.25 for d = 2)."""
+    phi = np.asarray(mixture.phi, dtype=float)[..., None, None]
+    sig, x, d = mixture.diameters, mixture.fractions, mixture.d
+    one_m = 1.0 - phi
+    pair = sig[..., :, None] * sig[..., None, :] / sigma_pair(sig)
+    if d == 3:
+        xi = pair * (moment(x, sig, 2) / moment(x, sig, 3))[..., None, None]
+        return (1.0 / one_m**2 + 1.5 * xi * (1.0 + phi) / one_m**3
+                + 0.5 * xi**2 * phi * (2.0 + phi) / one_m**4)
+    if d == 2:
+        xi = pair * (moment(x, sig, 1) / moment(x, sig, 2))[..., None, None]
+        return 1.0 / one_m**2 + 9.0 / 16.0 * xi * (1.0 + phi) / one_m**3
+    return np.zeros(mixture.alpha.shape)
+
+
+def _sum(weights: np.ndarray, q: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """sum_j W_ijk q_ij u_j for weights W (..., s, s, k): (..., s, k)."""
+    qu = q * u[..., None, :]
+    out = weights[..., :, 0, :] * qu[..., :, 0, None]
+    for j in range(1, q.shape[-1]):
+        out = out + weights[..., :, j, :] * qu[..., :, j, None]
+    return out
+
+
+def _jac(w: np.ndarray, dqi: np.ndarray, dqj: np.ndarray, theta: np.ndarray,
+         u: np.ndarray) -> np.ndarray:
+    """d/d ln gamma_l of F_i = sum_j w_ij q_ij u_j (theta_l = m_l/(m_bar gamma_l)): (..., s, s)."""
+    return diag(-theta * rowsum(w * dqi * u[..., None, :])) - w * dqj * (theta * u)[..., None, :]
+
+
+@dataclass(frozen=True)
+class Response:
+    """Derivatives of the HCS state along k parameter directions.
+
+    dgamma (..., s, k): d gamma_i; dzeta (..., k): d zeta*.
+    """
+
+    dgamma: np.ndarray
+    dzeta: np.ndarray
+
+
+def _weighted(module_out: dict, name: str, w: np.ndarray, dweights: np.ndarray,
+              theta: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """F_i = sum_j w_ij q_ij u_j: (value, parameter derivatives, ln-gamma Jacobian at fixed u)."""
+    q, qi, qj = (module_out[name + sfx] for sfx in ("", "__dtheta_i", "__dtheta_j"))
+    return rowsum(w * q * u[..., None, :]), _sum(dweights, q, u), _jac(w, qi, qj, theta, u)
+
+
+def _sonine_term(module_out: dict, base: str, w: np.ndarray, dweights: np.ndarray,
+                 theta: np.ndarray, a: np.ndarray):
+    """sum_j M_ij a_j with M_ij = delta_ij sum_k w_ik self_ik + w_ij partner_ij (Eqs. 3.17, 3.20):
+    (value, parameter derivatives, ln-gamma Jacobian at fixed a, matrix M)."""
+    ones = np.ones_like(a)
+    sv, sd, sj = _weighted(module_out, base + "_self", w, dweights, theta, ones)
+    pv, pd, pj = _weighted(module_out, base + "_partner", w, dweights, theta, a)
+    matrix = diag(sv) + w * module_out[base + "_partner"]
+    return a * sv + pv, a[..., None] * sd + pd, a[..., :, None] * sj + pj, matrix
+
+
+def _sonine_system(ctx: Context, state: State, approximation: str, dweights: np.ndarray,
+                   zeta0: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """Jacobian (..., 2s, 2s) and parameter derivatives (..., 2s, k) of (zeta_i*, E_i) in
+    (ln gamma, a2); E_i = 0 is the a2 system 3.21 or 3.24, zeta_i* of Eq. 3.17."""
+    s, a, theta, w = ctx.s, state.a2, ctx.theta, ctx.w
+    z0, dz0, jz0 = zeta0
+    z1, dz1, jz1, zmat = _sonine_term(ctx.kernel(_zeta1), "zeta1", w, dweights, theta, a)
+    lam = ctx.kernel(_Lambda)
+    l0, dl0, jl0 = _weighted(lam, "Lambda0_pair", w, dweights, theta, np.ones_like(a))
+    _, dl1, jl1, lmat = _sonine_term(lam, "Lambda1", w, dweights, theta, a)
+    k = ctx.d * (ctx.d + 2) / (2.0 * theta**2)
+    eye = np.eye(s)
+    if approximation == "sonine-3.21":
+        # E_i = k_i [zeta_i^(0)(1 + a_i) + (zeta^(1) a)_i] + Lambda_i^(0) + (Lambda^(1) a)_i
+        cool = z0 * (1 + a) + z1
+        dcool = dz0 * (1 + a[..., None]) + dz1
+        jcool = jz0 * (1 + a[..., :, None]) + jz1
+        e_a = k[..., :, None] * (z0[..., :, None] * eye + zmat) + lmat
+        dlam, jlam = dl0 + dl1, jl0 + jl1
+    else:
+        # E_i = k_i [zeta_i^(0) + (zeta^(1) a)_i] + Lambda_i^(0)(1 - a_i) + (Lambda^(1) a)_i
+        cool, dcool, jcool = z0 + z1, dz0 + dz1, jz0 + jz1
+        e_a = k[..., :, None] * zmat + lmat - l0[..., :, None] * eye
+        dlam = dl0 * (1 - a[..., None]) + dl1
+        jlam = jl0 * (1 - a[..., :, None]) + jl1
+    # d k_i / d ln gamma_l = 2 k_i delta_il
+    e_g = (2 * k * cool)[..., :, None] * eye + k[..., :, None] * jcool + jlam
+    jac = np.concatenate([np.concatenate([jz0 + jz1, zmat], axis=-1),
+                          np.concatenate([e_g, e_a], axis=-1)], axis=-2)
+    return jac, np.concatenate([dz0 + dz1, k[..., None] * dcool + dlam], axis=-2)
+
+
+def response(ctx: Context, state: State, approximation: str, dweights: np.ndarray,
+             dconstraint: np.ndarray) -> Response:
+    """Implicit derivatives of (gamma, zeta*) along k parameter directions.
+
+    dweights (..., s, s, k): derivative of w_ij = x_j chi_ij (sigma_ij/sigma_bar)^(d-1) along
+    each direction; dconstraint (..., k): derivative of sum_i x_i gamma_i at fixed gamma.
+    ctx is the Context at the HCS temperature ratios. The HCS conditions are
+    zeta_i* = zeta_r* (i != r, r the most abundant species), sum_i x_i gamma_i = 1 and, for
+    the Sonine approximations, the a2 system.
+    """
+    s, x, gamma = ctx.s, ctx.x, state.gamma
+    zeta0 = _weighted(ctx.kernel(_zeta0), "zeta0_pair", ctx.w, dweights, ctx.theta,
+                      np.ones_like(gamma))
+    if check_approximation(approximation) == "maxwellian":
+        jac, dres = zeta0[2], zeta0[1]
+    else:
+        jac, dres = _sonine_system(ctx, state, approximation, dweights, zeta0)
+    n = jac.shape[-1]
+    onehot = (largest(x)[..., None] == np.arange(s)).astype(float)
+    ref_jac = _row_combination(onehot, jac)
+    ref_d = _row_combination(onehot, dres)
+    pick = onehot[..., :, None] == 1.0
+    constraint = np.concatenate([x * gamma, np.zeros((*x.shape[:-1], n - s))], axis=-1)
+    top_j = np.where(pick, constraint[..., None, :], jac[..., :s, :] - ref_jac[..., None, :])
+    top_d = np.where(pick, dconstraint[..., None, :], dres[..., :s, :] - ref_d[..., None, :])
+    dy = -solve(np.concatenate([top_j, jac[..., s:, :]], axis=-2),
+                np.concatenate([top_d, dres[..., s:, :]], axis=-2))
+    return Response(dgamma=gamma[..., None] * dy[..., :s, :],
+                    dzeta=ref_d + _row_combination(ref_jac, dy))
+
+
+def _row_combination(c: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """sum_i c_i rows[..., i, :] for c (..., m) and rows (..., >= m, k): (..., k)."""
+    out = c[..., 0, None] * rows[..., 0, :]
+    for i in range(1, c.shape[-1]):
+        out = out + c[..., i, None] * rows[..., i, :]
+    return out
+
+
+def phi_direction(ctx: Context) -> tuple[np.ndarray, np.ndarray]:
+    """(dweights, dconstraint) for d/d phi at fixed composition, k = 1."""
+    dw = ctx.x[..., None, :] * dchi_dphi(ctx.mixture) * ctx.ratio_dm1
+    return dw[..., None], np.zeros(ctx.x.shape[:-1] + (1,))
+
+
+def composition_directions(ctx: Context) -> tuple[np.ndarray, np.ndarray]:
+    """(dweights, dconstraint) along e_k - x for k = 1..s (dilute: chi_ij = 1), k = s.
+
+    n_k d F / d n_k at fixed T and fixed other densities is x_k times the derivative along
+    e_k - x (the mole fractions move on the simplex, n sigma_bar^d does not enter when dilute).
+    """
+    if not ctx.mixture.dilute:
+        raise ValueError("composition derivatives are implemented for dilute mixtures (phi = 0)")
+    v = np.eye(ctx.s) - ctx.x[..., None, :]  # v[..., k, j] = delta_kj - x_j
+    dw = np.swapaxes(v, -1, -2)[..., None, :, :] * ctx.ratio_dm1[..., None]
+    dconstraint = rowsum(v * ctx.gamma[..., None, :])
+    return dw, dconstraint

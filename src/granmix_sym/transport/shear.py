@@ -1,0 +1,83 @@
+"""Shear viscosity of a (dense) mixture, first Sonine approximation, any s, d = 2, 3.
+
+Kinetic part (Eqs. 5.8, 5.14): with C_i = -f_iM R_i eta_i^k / (n_i T_i^2), R_i = m_i (V V -
+V^2 I/d), the R_i moments of the Chapman-Enskog equations give
+  sum_j (tau_ij* - delta_ij zeta*/2) eta_j*
+      = x_i gamma_i [1 - n sigma_bar^d sum_j x_j c_ij^(d) etak_ij]
+(the bracket is the collisional source from the operator K_ij of Eq. 7.8); collisional
+transfer part (Eq. 2.19 to first order):
+  eta_c* = (d/(d+2)) eta_b'*
+           + n sigma_bar^d sum_ij c_ij^(d) [x_j etac_self_ij eta_i* + x_i etac_partner_ij eta_j*].
+This follows Garzó, Dufty and Hrenya, PRE 76, 031303 and Garzó, Hrenya and Dufty, PRE 76,
+031304 (2007), and Garzó and Montanero, J. Stat. Phys. 129, 27 (2007) for d = 2; every kernel is
+derived by the engine (derivations/tau.py, transfer.py, gradient_source.py). Reduced units:
+eta = (n T / nu) eta*.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from granmix_sym.generated import gradient_source as _source
+from granmix_sym.generated import tau as _tau
+from granmix_sym.generated import transfer as _transfer
+from granmix_sym.generated import zeta0 as _zeta0
+from granmix_sym.mixture import Mixture
+from granmix_sym.transport._common import Context, diag, rowsum, solve, total
+from granmix_sym.transport.bulk import eta_b_prime
+from granmix_sym.transport.sensitivity import State, hcs_state
+
+
+@dataclass(frozen=True)
+class ShearViscosity:
+    """Reduced shear viscosity eta* = eta nu / (n T) and its parts.
+
+    eta (...), eta_kinetic (...), eta_collisional (...); eta_species (..., s): the partial
+    kinetic viscosities eta_i^k*; gamma (..., s), zeta (...): the state used; converged (...):
+    whether its HCS solve converged.
+    """
+
+    eta: np.ndarray
+    eta_kinetic: np.ndarray
+    eta_collisional: np.ndarray
+    eta_species: np.ndarray
+    gamma: np.ndarray
+    zeta: np.ndarray
+    converged: np.ndarray
+
+
+def equipartition_state(ctx: Context) -> State:
+    """gamma_i = 1 (ctx at gamma = 1) and the cooling rate sum_i x_i zeta_i^(0) (Eq. 3.8)."""
+    zeta = rowsum(ctx.x * rowsum(ctx.w * ctx.kernel(_zeta0)["zeta0_pair"]))
+    return State(ctx.gamma, np.zeros_like(ctx.gamma), zeta, np.ones(zeta.shape, bool))
+
+
+def shear_viscosity(mixture: Mixture, equipartition: bool = False,
+                    approximation: str = "maxwellian") -> ShearViscosity:
+    """eta*, first Sonine (module docstring); equipartition=True: gamma_i = 1 (Sec. 6 figures)."""
+    if equipartition:
+        ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)))
+        return shear_from_state(ctx, equipartition_state(ctx))
+    state = hcs_state(mixture, approximation)
+    return shear_from_state(Context(mixture, state.gamma), state)
+
+
+def shear_from_state(ctx: Context, state: State) -> ShearViscosity:
+    """shear_viscosity at a given state and its Context."""
+    x, gamma, zeta, d, s = ctx.x, state.gamma, state.zeta, ctx.d, ctx.s
+    t = ctx.kernel(_tau)
+    n = ctx.density
+    tau = diag(rowsum(ctx.w * t["tau_self"])) + x[..., :, None] * ctx.c * t["tau_partner"]
+    source = ctx.kernel(_source)["etak_pair"]
+    rhs = x * gamma * (1.0 - n[..., None] * rowsum(x[..., None, :] * ctx.c_d * source))
+    eta_i = solve(tau - 0.5 * zeta[..., None, None] * np.eye(s), rhs)
+    tr = ctx.kernel(_transfer)
+    transfer = n * total(ctx.c_d * (x[..., None, :] * tr["etac_self"] * eta_i[..., :, None]
+                                    + x[..., :, None] * tr["etac_partner"] * eta_i[..., None, :]))
+    eta_k = rowsum(eta_i)
+    eta_c = d / (d + 2.0) * eta_b_prime(ctx) + transfer
+    return ShearViscosity(eta=eta_k + eta_c, eta_kinetic=eta_k, eta_collisional=eta_c,
+                          eta_species=eta_i, gamma=gamma, zeta=zeta,
+                          converged=state.converged)
