@@ -1,11 +1,16 @@
 """The code generation runner (``make``, ``make check``, ``make latex``).
 
     python -m granmix_sym.codegen [--derivations DIR] [--out DIR] [--only NAME ...]
-                                  [--force] [--jobs N] [--check] [--latex-pdf]
+                                  [--force] [--jobs N] [--specialise [D ...]]
+                                  [--check] [--latex-pdf]
 
 Every module of the derivations directory (sorted, files starting with "_" skipped) defines
 ``derive() -> Derivation``; each becomes <out>/<name>.py (NumPy kernel) and
 <out>/latex/<name>.tex, collected by <out>/latex/granmix.tex, with <out>/MANIFEST.json.
+With ``--specialise 2 3`` every kernel with the scalar input d also gets <out>/<name>_d2.py and
+<out>/<name>_d3.py (d substituted, codegen/specialise.py), which <name>.evaluate calls for
+those d; the manifest records the dimensions, so later runs and the drift check keep them
+(``--specialise`` without values drops them).
 
 Only kernels whose input hash (manifest.py) or emitted files changed are regenerated; when
 nothing changed the run reads hashes only and never imports SymPy. Kernels whose derivation
@@ -64,6 +69,7 @@ class KernelReport:
     derive_s: float = 0.0
     cse_s: float = 0.0
     render_s: float = 0.0
+    specialise_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -126,24 +132,36 @@ def load_derivation(path: Path) -> Derivation:
     return derivation
 
 
-def build_kernel(path: Path, source: str, input_hash: str) -> _Built:
-    """Derive, plan (CSE) and render one kernel; timings go to the report."""
+def build_kernel(
+    path: Path, source: str, input_hash: str, specialise: tuple[int, ...] = ()
+) -> _Built:
+    """Derive, plan (CSE) and render one kernel, and its variants specialised to the
+    dimensions ``specialise`` when d is one of its scalar inputs; timings go to the report."""
     from granmix_sym.codegen import render
+    from granmix_sym.codegen.specialise import has_dimension
+    from granmix_sym.codegen.specialise import specialise as substitute_d
 
     start = time.perf_counter()
     derivation = load_derivation(path)
     derived = time.perf_counter()
     plan = render.plan_kernel(derivation)
     planned = time.perf_counter()
+    dims = specialise if has_dimension(derivation) else ()
     texts = {
         f"{derivation.name}.py": render.numpy_source(
-            derivation, source=source, input_hash=input_hash, plan=plan
+            derivation, source=source, input_hash=input_hash, plan=plan, specialised=dims
         ),
         f"latex/{derivation.name}.tex": render.latex_source(
             derivation, source=source, input_hash=input_hash
         ),
     }
     rendered = time.perf_counter()
+    for d in dims:
+        variant = substitute_d(derivation, d)
+        texts[f"{variant.name}.py"] = render.numpy_source(
+            variant, source=source, input_hash=input_hash
+        )
+    specialised = time.perf_counter()
     entry = KernelEntry(
         name=derivation.name,
         source=source,
@@ -166,6 +184,7 @@ def build_kernel(path: Path, source: str, input_hash: str) -> _Built:
         derive_s=derived - start,
         cse_s=planned - derived,
         render_s=rendered - planned,
+        specialise_s=specialised - rendered,
     )
     return _Built(entry=entry, texts=texts, report=report)
 
@@ -177,6 +196,7 @@ def generate(
     only: Sequence[str] | None = None,
     jobs: int = 1,
     log: Callable[[str], None] | None = None,
+    specialise: Sequence[int] | None = None,
 ) -> GenerationReport:
     """Regenerate the kernels of ``derivations_dir`` into ``out_dir`` whose inputs changed.
 
@@ -185,6 +205,8 @@ def generate(
            their manifest entries and files as they are.
     jobs:  worker processes for the kernels to build (1: in this process).
     log:   called with one line per kernel and per deleted file.
+    specialise: the dimensions to emit specialised kernels for (None: those the manifest of
+           ``out_dir`` records, none for a new tree); part of every kernel's input hash.
     """
     start = time.perf_counter()
     derivations_dir, out_dir = Path(derivations_dir).resolve(), Path(out_dir).resolve()
@@ -193,12 +215,15 @@ def generate(
         raise ValueError(f"no derivations directory {derivations_dir}")
     files = derivation_files(derivations_dir)
     old = read_manifest(out_dir)
+    dims = old.specialise if specialise is None else _dimensions(specialise)
     old_by_source = {entry.source: entry for entry in old.kernels.values()}
     selected = _select(files, old_by_source, derivations_dir, only)
     shared = shared_input_hash(
         {"symbolic": SYMBOLIC_DIR, "codegen": CODEGEN_DIR},
         list(derivations_dir.glob("_*.py")),
     )
+    if dims:
+        shared = sha256_bytes(f"{shared}\nspecialise {dims}".encode())
     entries: dict[str, KernelEntry] = {}
     reports: list[KernelReport] = []
     todo: list[tuple[Path, str, str]] = []
@@ -213,24 +238,44 @@ def generate(
                 if path in selected:
                     say(_report_line(reports[-1]))
         else:
-            todo.append((path, source, input_hash))
+            todo.append((path, source, input_hash, dims))
     for built in _build_all(todo, jobs):
         if built.entry.name in entries:
             clash = entries[built.entry.name].source
             raise ValueError(
                 f"kernel {built.entry.name!r} is produced by {clash} and {built.entry.source}"
             )
+        _check_files_unclaimed(built.entry, entries)
         entries[built.entry.name] = built.entry
         reports.append(built.report)
         say(_report_line(built.report))
         for rel, text in built.texts.items():
             _write_if_changed(out_dir / rel, text)
-    manifest = _finish(out_dir, old, entries, rebuilt=bool(todo))
+    manifest = _finish(out_dir, old, entries, rebuilt=bool(todo), specialise=dims)
     removed = _remove_stale(out_dir, old, manifest)
     for rel in removed:
         say(f"  removed     {rel}")
     reports.sort(key=lambda r: r.source)
     return GenerationReport(tuple(reports), tuple(removed), time.perf_counter() - start)
+
+
+def _dimensions(values: Sequence[int]) -> tuple[int, ...]:
+    """Sorted distinct dimensions, each an integer >= 1."""
+    for d in values:
+        if isinstance(d, bool) or int(d) != d or d < 1:
+            raise ValueError(f"--specialise: dimensions must be integers >= 1, got {d!r}")
+    return tuple(sorted({int(d) for d in values}))
+
+
+def _check_files_unclaimed(entry: KernelEntry, entries: dict[str, KernelEntry]) -> None:
+    """Refuse a kernel that emits a file another kernel emits (e.g. a derivation named like
+    a specialised kernel, zeta0_d3)."""
+    for other in entries.values():
+        clash = set(entry.files) & set(other.files)
+        if clash:
+            raise ValueError(
+                f"{entry.source} and {other.source} both produce {', '.join(sorted(clash))}"
+            )
 
 
 def _select(
@@ -253,7 +298,7 @@ def _select(
     return {path for path, aliases in names.items() if aliases & set(only)}
 
 
-def _build_all(todo: list[tuple[Path, str, str]], jobs: int) -> Iterator[_Built]:
+def _build_all(todo: list[tuple[Path, str, str, tuple[int, ...]]], jobs: int) -> Iterator[_Built]:
     """Build the kernels in order, in ``jobs`` worker processes when there is more than one."""
     if jobs > 1 and len(todo) > 1:
         with ProcessPoolExecutor(max_workers=min(jobs, len(todo))) as pool:
@@ -264,7 +309,11 @@ def _build_all(todo: list[tuple[Path, str, str]], jobs: int) -> Iterator[_Built]
 
 
 def _finish(
-    out_dir: Path, old: Manifest, entries: dict[str, KernelEntry], rebuilt: bool
+    out_dir: Path,
+    old: Manifest,
+    entries: dict[str, KernelEntry],
+    rebuilt: bool,
+    specialise: tuple[int, ...],
 ) -> Manifest:
     """Write the document, package init and manifest when they changed; return the manifest."""
     unchanged = not rebuilt and entries.keys() == old.kernels.keys()
@@ -273,7 +322,7 @@ def _finish(
         and old.files.keys() == {DOCUMENT, PACKAGE_INIT}
         and files_intact(out_dir, old.files)
     ):
-        manifest = Manifest(kernels=entries, files=old.files)
+        manifest = Manifest(kernels=entries, files=old.files, specialise=specialise)
     else:
         from granmix_sym.codegen import render
 
@@ -285,7 +334,9 @@ def _finish(
         for rel, text in texts.items():
             _write_if_changed(out_dir / rel, text)
         files = {rel: sha256_bytes(text.encode()) for rel, text in texts.items()}
-        manifest = Manifest(kernels=dict(sorted(entries.items())), files=files)
+        manifest = Manifest(
+            kernels=dict(sorted(entries.items())), files=files, specialise=specialise
+        )
     _write_if_changed(out_dir / MANIFEST_NAME, manifest.text())
     return manifest
 
@@ -317,6 +368,8 @@ def _report_line(r: KernelReport) -> str:
     if r.status == "cached":
         return f"  up to date  {r.name:<16} {ops}"
     times = f"derive {r.derive_s:.2f} s, cse {r.cse_s:.2f} s, render {r.render_s:.2f} s"
+    if r.specialise_s:
+        times += f", specialise {r.specialise_s:.2f} s"
     return f"  generated   {r.name:<16} {times}, {ops}"
 
 
@@ -331,11 +384,13 @@ def check(derivations_dir: Path, out_dir: Path, jobs: int = 1) -> tuple[list[str
     """Regenerate from scratch into a temporary directory and compare with ``out_dir``.
 
     Returns (problems, number of files compared); each problem is a unified diff or a line
-    naming a missing or stale file. No problems means ``out_dir`` is in sync.
+    naming a missing or stale file. No problems means ``out_dir`` is in sync. The fresh tree
+    is specialised to the dimensions the manifest of ``out_dir`` records.
     """
+    dims = read_manifest(Path(out_dir)).specialise
     with tempfile.TemporaryDirectory(prefix="granmix-check-") as tmp:
         fresh = Path(tmp) / "generated"
-        generate(derivations_dir, fresh, force=True, jobs=jobs)
+        generate(derivations_dir, fresh, force=True, jobs=jobs, specialise=dims)
         return compare_dirs(fresh, Path(out_dir), _display(Path(out_dir)))
 
 
@@ -424,6 +479,14 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--force", action="store_true", help="regenerate even if up to date")
     parser.add_argument("--only", nargs="+", metavar="NAME", help="derivation modules or kernels")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
+    parser.add_argument(
+        "--specialise",
+        nargs="*",
+        type=int,
+        metavar="D",
+        help="also emit kernels with d substituted for these dimensions (recorded in the "
+        "manifest; no values: none)",
+    )
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--check", action="store_true", help="fail with a diff if out is stale")
     mode.add_argument("--latex-pdf", action="store_true", help="also build latex/granmix.pdf")
@@ -434,8 +497,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; returns the exit status."""
     parser = _parser()
     args = parser.parse_args(argv)
-    if args.check and (args.force or args.only):
-        parser.error("--check always regenerates everything; drop --force/--only")
+    if args.check and (args.force or args.only or args.specialise is not None):
+        parser.error(
+            "--check always regenerates everything as recorded; drop --force/--only/--specialise"
+        )
     root = repo_root()
     if root is None and (args.derivations is None or args.out is None):
         parser.error("cannot locate the repository root: pass --derivations and --out")
@@ -457,7 +522,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 0
     try:
-        report = generate(derivations_dir, out_dir, args.force, args.only, args.jobs, log=print)
+        report = generate(
+            derivations_dir, out_dir, args.force, args.only, args.jobs, log=print,
+            specialise=args.specialise,
+        )
     except ValueError as error:
         parser.exit(2, f"error: {error}\n")
     n_new = len(report.generated)

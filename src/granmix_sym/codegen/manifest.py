@@ -93,11 +93,16 @@ class KernelEntry:
 
 @dataclass(frozen=True)
 class Manifest:
-    """generated/MANIFEST.json: the kernels and the shared files (document, package init)."""
+    """generated/MANIFEST.json: the kernels and the shared files (document, package init).
+
+    specialise: the dimensions d whose specialised kernels <name>_d<d>.py the tree holds
+    (``--specialise``; kept by later runs and by the drift check).
+    """
 
     kernels: dict[str, KernelEntry] = field(default_factory=dict)
     files: dict[str, str] = field(default_factory=dict)
     generator_version: str = GENERATOR_VERSION
+    specialise: tuple[int, ...] = ()
 
     def text(self) -> str:
         """The deterministic JSON text (sorted keys, no timestamps, trailing newline)."""
@@ -120,6 +125,7 @@ def read_manifest(out_dir: Path) -> Manifest:
             name: KernelEntry(**{**entry, **{k: tuple(entry[k]) for k in _TUPLE_FIELDS}})
             for name, entry in raw["kernels"].items()
         }
-        return Manifest(kernels=kernels, files=dict(raw["files"]))
+        specialise = tuple(int(d) for d in raw.get("specialise", ()))
+        return Manifest(kernels=kernels, files=dict(raw["files"]), specialise=specialise)
     except (OSError, ValueError, KeyError, TypeError):
         return Manifest()

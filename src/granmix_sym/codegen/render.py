@@ -24,12 +24,15 @@ import sympy as sp
 from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
 from granmix_sym.codegen.manifest import GENERATOR_VERSION, sha256_bytes
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
+from granmix_sym.codegen.specialise import specialised_name
 from granmix_sym.symbolic.store import Derivation
 
 RESERVED_KERNEL_NAMES = frozenset({"granmix"})
 """Kernel names taken by the runner's own files (latex/granmix.tex)."""
 
-_RESERVED_INPUT_NAMES = frozenset({"np", "math", "shape", "evaluate", "INPUTS", "OUTPUTS"})
+_RESERVED_INPUT_NAMES = frozenset(
+    {"np", "math", "shape", "evaluate", "evaluate_generic", "INPUTS", "OUTPUTS", "SPECIALISED"}
+)
 
 PACKAGE_INIT = '''"""Generated kernels (do not edit: regenerate with `make`)."""
 
@@ -156,12 +159,15 @@ def numpy_source(
     source: str = "",
     input_hash: str = "",
     plan: KernelPlan | None = None,
+    specialised: Sequence[int] = (),
 ) -> str:
     """The text of generated/<name>.py for ``derivation``.
 
     source, input_hash: recorded in the header (the runner passes the derivation module's path
     relative to the repository root and the kernel's input hash).
     plan: a precomputed :func:`plan_kernel` result (computed here when omitted).
+    specialised: dimensions with a sibling module <name>_d<d> (codegen/specialise.py); the
+    module's ``evaluate`` then calls that kernel for those d and ``evaluate_generic`` otherwise.
     """
     plan = plan or plan_kernel(derivation)
     scalar_printer, array_printer = ScalarPrinter(), ArrayPrinter()
@@ -189,6 +195,7 @@ def numpy_source(
         array_statements=array_statements,
         outputs=outputs,
         uses_math=any("math." in code for code in codes),
+        specialised=[(d, specialised_name(derivation.name, d)) for d in specialised],
     )
     return _with_header("#", body, source=source, input_hash=input_hash)
 

@@ -1,0 +1,80 @@
+"""`granmix run SCENE.toml`: run a scene file (docs/scenes.md).
+
+`register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
+``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
+``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 2 bad scene file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from granmix_sym.scenes.errors import SceneError
+from granmix_sym.scenes.runner import SceneResult, run
+from granmix_sym.scenes.spec import FORMATS, load
+from granmix_sym.scenes.writers import write
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of the run subcommand."""
+    p.add_argument("scene", type=Path, help="scene file (TOML, see docs/scenes.md)")
+    p.add_argument("--dask", nargs="?", const=True, default=None, metavar="ADDRESS",
+                   help="evaluate the sweep chunk-wise on Dask: a local cluster, or the "
+                        "distributed scheduler at ADDRESS (needs the 'dask' extra)")
+    p.add_argument("--out", type=Path, help="output directory (default: [output] directory "
+                                            "of the scene, else results/<name>)")
+    p.add_argument("--formats", nargs="+", choices=FORMATS,
+                   help="output formats (default: [output] formats, else csv json)")
+    p.add_argument("--no-figure", action="store_true", help="do not draw the [figure]")
+    p.add_argument("--quiet", action="store_true", help="print only the written paths")
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the `run` subcommand to an argparse subparsers object."""
+    p = subparsers.add_parser("run", help="run a scene file (sweeps, outputs, figures)",
+                              description=__doc__.splitlines()[0])
+    add_arguments(p)
+    p.set_defaults(func=run_command)
+    return p
+
+
+def trace_table(result: SceneResult) -> str:
+    """The trace as a readable table: node, chunks, seconds, peak MiB."""
+    lines = [f"{'node':32s} {'chunks':>6s} {'seconds':>9s} {'peak MiB':>9s}"]
+    for e in result.trace:
+        lines.append(f"{e.node:32s} {e.chunks:6d} {e.seconds:9.3f} {e.peak_bytes / 2**20:9.2f}")
+    lines.append(f"skipped {len(result.skipped)} of {len(result.skipped) + len(result.trace)} "
+                 "nodes of the graph")
+    return "\n".join(lines)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run the subcommand for parsed arguments; returns the exit code."""
+    try:
+        scene = load(args.scene)
+        result = run(scene, dask=args.dask)
+    except SceneError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    directory = args.out or Path(scene.directory)
+    paths = write(result, directory, tuple(args.formats) if args.formats else None,
+                  figure=not args.no_figure)
+    if not args.quiet:
+        print(f"scene {scene.name}: {result.scene.sweep.size} sweep points")
+        print(trace_table(result))
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Standalone entry point: python -m granmix_sym.scenes.cli SCENE [options]."""
+    parser = argparse.ArgumentParser(prog="granmix run", description=__doc__.splitlines()[0])
+    add_arguments(parser)
+    return run_command(parser.parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,313 @@
+"""Scene files: TOML -> :class:`Scene`, with errors naming the line and key (docs/scenes.md)."""
+
+from __future__ import annotations
+
+import difflib
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from granmix_sym.mixture import Mixture
+from granmix_sym.scenes import expressions
+from granmix_sym.scenes.errors import KeyPath, SceneError
+from granmix_sym.scenes.graph import QUANTITIES, node_name, split_name
+from granmix_sym.scenes.sweep import Axis, BaseMixture, Sweep, axis_values, parse_path
+
+FORMATS = ("csv", "json", "netcdf")
+KERNEL_MODES = ("auto", "specialised", "generic")
+DEFAULT_CHUNK = 65536
+_TOP = {"name", "description", "outputs", "approximation", "combine", "mixture", "sweep",
+        "output", "figure", "dsmc", "run"}
+_MIXTURE = {"d", "masses", "diameters", "fractions", "alpha", "phi"}
+_AXIS = {"name", "parameter", "values", "range", "logrange", "set"}
+_OUTPUT = {"directory", "formats"}
+_FIGURE = {"x", "quantities", "file", "relative_to", "logx", "title"}
+_DSMC = {"particles", "collisions_per_particle", "replicas", "seed", "substep",
+         "sample_every", "backend"}
+_RUN = {"chunk_size", "kernels", "trace_memory"}
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """[figure]: plot ``quantities`` (data keys) against the axis ``x``."""
+
+    x: str
+    quantities: tuple[str, ...]
+    file: str
+    relative_to: float | None = None
+    logx: bool = False
+    title: str = ""
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A parsed scene: what to sweep, what to compute and where to write it."""
+
+    name: str
+    description: str
+    source: str
+    text: str
+    base: BaseMixture
+    sweep: Sweep
+    outputs: tuple[str, ...]
+    directory: str
+    formats: tuple[str, ...]
+    figure: FigureSpec | None
+    dsmc: dict
+    chunk_size: int
+    kernels: str
+    dilute: bool
+    trace_memory: bool = True
+
+    def error(self, message: str, key: KeyPath) -> SceneError:
+        """A SceneError at ``key`` of this scene's file."""
+        return SceneError(message, key=key).located(self.text, self.source)
+
+
+def load(path: str | Path) -> Scene:
+    """Read and parse the scene file ``path``."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise SceneError(f"cannot read scene file: {error.strerror}", source=str(path)) from None
+    return parse(text, source=str(path), default_name=path.stem)
+
+
+def parse(text: str, source: str = "<scene>", default_name: str = "scene") -> Scene:
+    """Parse the TOML ``text`` of a scene; SceneError names the line and key of any problem."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise syntax_error(error, text, source) from None
+    try:
+        return _scene(doc, text, source, default_name)
+    except SceneError as error:
+        raise error.located(text, source) from None
+
+
+def syntax_error(error: tomllib.TOMLDecodeError, text: str, source: str) -> SceneError:
+    """A SceneError for a TOML syntax error, naming its line and the key written on it."""
+    match = re.search(r"at line (\d+)", str(error))
+    line = int(match.group(1)) if match else None
+    key: KeyPath = ()
+    lines = text.splitlines()
+    if line is not None and line <= len(lines):
+        written = re.match(r"\s*([A-Za-z0-9_.\"'-]+)\s*=", lines[line - 1])
+        key = (written.group(1),) if written else ()
+    return SceneError(f"TOML syntax error: {error}", key=key, line=line, source=source)
+
+
+def _check_keys(table: dict, allowed: set[str], key: KeyPath) -> None:
+    for name in table:
+        if name not in allowed:
+            close = difflib.get_close_matches(name, sorted(allowed), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise SceneError(f"unknown key {name!r}{hint}; allowed: {', '.join(sorted(allowed))}",
+                             key=(*key, name))
+
+
+def _get(table: dict, name: str, kind, key: KeyPath, default=None, required: bool = False):
+    if name not in table:
+        if required:
+            raise SceneError(f"missing required key {name!r}", key=key)
+        return default
+    value = table[name]
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    if (isinstance(value, bool) and bool not in kinds) or not isinstance(value, kinds):
+        names = " or ".join(k.__name__ for k in kinds)
+        raise SceneError(f"must be {names}, got {value!r}", key=(*key, name))
+    return value
+
+
+def _scene(doc: dict, text: str, source: str, default_name: str) -> Scene:
+    _check_keys(doc, _TOP, ())
+    name = _get(doc, "name", str, (), default_name)
+    mixture_table = _get(doc, "mixture", dict, (), required=True)
+    base = _base_mixture(mixture_table)
+    combine = _get(doc, "combine", str, (), "cartesian")
+    if combine not in ("cartesian", "zip"):
+        raise SceneError(f"must be 'cartesian' or 'zip', got {combine!r}", key=("combine",))
+    axes = tuple(_axis(t, k, base.s) for k, t in enumerate(_get(doc, "sweep", list, (), [])))
+    _check_axes(axes, combine)
+    sweep = Sweep(axes, combine)
+    dilute = base.phi == 0.0 and not any(_sets_phi(a) for a in axes)
+    outputs = _outputs(doc, base.s, dilute)
+    output = _get(doc, "output", dict, (), {})
+    _check_keys(output, _OUTPUT, ("output",))
+    formats = tuple(_get(output, "formats", list, ("output",), ["csv", "json"]))
+    for k, fmt in enumerate(formats):
+        if fmt not in FORMATS:
+            raise SceneError(f"unknown format {fmt!r}; use {', '.join(FORMATS)}",
+                             key=("output", "formats", k))
+    run = _get(doc, "run", dict, (), {})
+    _check_keys(run, _RUN, ("run",))
+    chunk_size = _get(run, "chunk_size", int, ("run",), DEFAULT_CHUNK)
+    if chunk_size < 1:
+        raise SceneError("must be >= 1", key=("run", "chunk_size"))
+    kernels = _get(run, "kernels", str, ("run",), "auto")
+    if kernels not in KERNEL_MODES:
+        raise SceneError(f"must be one of {', '.join(KERNEL_MODES)}", key=("run", "kernels"))
+    dsmc = _get(doc, "dsmc", dict, (), {})
+    _check_keys(dsmc, _DSMC, ("dsmc",))
+    return Scene(
+        name=name, description=_get(doc, "description", str, (), ""), source=source, text=text,
+        base=base, sweep=sweep, outputs=outputs,
+        directory=_get(output, "directory", str, ("output",), f"results/{name}"),
+        formats=formats, figure=_figure(doc, sweep, outputs, name), dsmc=dict(dsmc),
+        chunk_size=chunk_size, kernels=kernels, dilute=dilute,
+        trace_memory=_get(run, "trace_memory", bool, ("run",), True),
+    )
+
+
+def _base_mixture(table: dict) -> BaseMixture:
+    key = ("mixture",)
+    _check_keys(table, _MIXTURE, key)
+    d = _get(table, "d", int, key, 3)
+    arrays = {n: _get(table, n, list, key, required=True)
+              for n in ("masses", "diameters", "fractions")}
+    alpha = _get(table, "alpha", (int, float, list), key, required=True)
+    phi = float(_get(table, "phi", (int, float), key, 0.0))
+    try:
+        m = Mixture(arrays["masses"], arrays["diameters"], arrays["fractions"], alpha, phi, d)
+    except (ValueError, TypeError) as error:
+        field = next((f for f in ("fractions", "masses", "diameters", "alpha", "phi", "d")
+                      if str(error).startswith(f)), None)
+        raise SceneError(str(error), key=(*key, field) if field else key) from None
+    return BaseMixture(np.array(m.masses), np.array(m.diameters), np.array(m.fractions),
+                       np.array(m.alpha), phi, d)
+
+
+def _axis(table, k: int, s: int) -> Axis:
+    key: KeyPath = ("sweep", k)
+    if not isinstance(table, dict):
+        raise SceneError("every [[sweep]] entry must be a table", key=key)
+    _check_keys(table, _AXIS, key)
+    parameter = _get(table, "parameter", str, key)
+    assign_table = _get(table, "set", dict, key, {})
+    if parameter is None and not assign_table:
+        raise SceneError("an axis needs a 'parameter' or a 'set' table", key=key)
+    default = parameter.replace("[", "_").replace("]", "").replace(",", "_") if parameter else ""
+    name = _get(table, "name", str, key, default, required=not parameter)
+    if not name.isidentifier():
+        raise SceneError(f"axis name {name!r} must be an identifier (it is used in "
+                         "expressions and as a column name)", key=(*key, "name"))
+    try:
+        path = parse_path(parameter, s) if parameter is not None else None
+    except ValueError as error:
+        raise SceneError(str(error), key=(*key, "parameter")) from None
+    try:
+        values = axis_values(table)
+    except KeyError as error:
+        raise SceneError(error.args[0], key=key) from None
+    except ValueError as error:
+        kind = next(k for k in ("values", "range", "logrange") if k in table)
+        raise SceneError(str(error), key=(*key, kind)) from None
+    assign = []
+    for target, expr in assign_table.items():
+        try:
+            if not isinstance(expr, str | int | float) or isinstance(expr, bool):
+                raise ValueError(f"must be an expression string or a number, got {expr!r}")
+            expressions.names(str(expr))
+            assign.append((parse_path(target, s), str(expr)))
+        except ValueError as error:
+            raise SceneError(str(error), key=(*key, "set", target)) from None
+    return Axis(name, values, path, tuple(assign))
+
+
+def _check_axes(axes: tuple[Axis, ...], combine: str) -> None:
+    names = [a.name for a in axes]
+    for k, axis in enumerate(axes):
+        if axis.name in names[:k]:
+            raise SceneError(f"duplicate axis name {axis.name!r}", key=("sweep", k, "name"))
+        for target, expr in axis.assign:
+            unknown = expressions.names(expr) - set(names)
+            if unknown:
+                raise SceneError(f"unknown name {sorted(unknown)[0]!r} in {expr!r}; axis names: "
+                                 f"{', '.join(names)}", key=("sweep", k, "set", target.text))
+        if combine == "zip" and len(axis.values) != len(axes[0].values):
+            raise SceneError(f"zipped axes need equal lengths: {axis.name} has "
+                             f"{len(axis.values)}, {axes[0].name} has {len(axes[0].values)}",
+                             key=("sweep", k))
+
+
+def _sets_phi(axis: Axis) -> bool:
+    """Whether the axis may make phi nonzero (an expression for phi counts as dense)."""
+    if any(p.field == "phi" for p, _ in axis.assign):
+        return True
+    return axis.parameter is not None and axis.parameter.field == "phi" and bool(
+        np.any(axis.values))
+
+
+def _outputs(doc: dict, s: int, dilute: bool) -> tuple[str, ...]:
+    requested = _get(doc, "outputs", list, (), required=True)
+    if not requested:
+        raise SceneError("ask for at least one output", key=("outputs",))
+    approximation = _get(doc, "approximation", str, ())
+    names = []
+    for k, entry in enumerate(requested):
+        key = ("outputs", k)
+        if not isinstance(entry, str):
+            raise SceneError(f"must be a string, got {entry!r}", key=key)
+        quantity, approx = split_name(entry)
+        if quantity not in QUANTITIES:
+            close = difflib.get_close_matches(quantity, list(QUANTITIES), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise SceneError(f"unknown output {quantity!r}{hint}; outputs: "
+                             f"{', '.join(QUANTITIES)}", key=key)
+        q = QUANTITIES[quantity]
+        if approx is None and q.approximations:
+            approx = approximation or q.default
+            if approx not in q.approximations:
+                raise SceneError(f"{quantity} has no approximation {approx!r}; use one of "
+                                 f"{', '.join(q.approximations)}", key=("approximation",))
+        elif approx is not None and approx not in q.approximations:
+            allowed = ", ".join(q.approximations) or "none"
+            raise SceneError(f"{quantity} has no approximation {approx!r} (allowed: {allowed})",
+                             key=key)
+        if q.dilute_only and not dilute:
+            raise SceneError(f"{quantity} is defined for dilute mixtures only (phi = 0 at "
+                             "every sweep point)", key=key)
+        if quantity == "temperature_ratio" and s < 2:
+            raise SceneError("temperature_ratio needs at least two species", key=key)
+        name = node_name(quantity, approx)
+        if name in names:
+            raise SceneError(f"{name} is asked for twice", key=key)
+        names.append(name)
+    return tuple(names)
+
+
+def _figure(doc: dict, sweep: Sweep, outputs: tuple[str, ...], name: str) -> FigureSpec | None:
+    table = _get(doc, "figure", dict, ())
+    if table is None:
+        return None
+    key = ("figure",)
+    _check_keys(table, _FIGURE, key)
+    if not sweep.axes or (sweep.combine == "cartesian" and len(sweep.axes) > 2):
+        raise SceneError("a figure needs a 1-D or 2-D sweep", key=key)
+    x = _get(table, "x", str, key, sweep.axes[0].name)
+    if x not in [a.name for a in sweep.axes]:
+        raise SceneError(f"x must be an axis name, got {x!r}", key=(*key, "x"))
+    quantities = _get(table, "quantities", list, key, list(outputs))
+    resolved = tuple(_match_output(q, outputs, (*key, "quantities", k))
+                     for k, q in enumerate(quantities))
+    relative = _get(table, "relative_to", (int, float), key)
+    return FigureSpec(
+        x=x, quantities=resolved, file=_get(table, "file", str, key, f"{name}.png"),
+        relative_to=None if relative is None else float(relative),
+        logx=_get(table, "logx", bool, key, False), title=_get(table, "title", str, key, ""),
+    )
+
+
+def _match_output(q, outputs: tuple[str, ...], key: KeyPath) -> str:
+    """A figure quantity: an output's name, or a bare name matching exactly one output."""
+    if q in outputs:
+        return q
+    matches = [o for o in outputs if split_name(o)[0] == q]
+    if len(matches) != 1:
+        raise SceneError(f"{q!r} matches {len(matches)} of the outputs "
+                         f"({', '.join(outputs)}); name one of them", key=key)
+    return matches[0]

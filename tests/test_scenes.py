@@ -1,0 +1,257 @@
+"""Scenes: every example scene evaluates exactly its dependency closure, results equal the
+direct API calls, sweeps combine as documented, and writers and the CLI work."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granmix_sym import Mixture
+from granmix_sym.hcs import hcs
+from granmix_sym.scenes import load, parse, run, write
+from granmix_sym.scenes.cli import main
+from granmix_sym.transport.bulk import bulk_viscosity
+
+SCENES = Path(__file__).resolve().parents[1] / "scenes"
+
+
+def _transport(a: str, *leaves: str, kind: str) -> set[str]:
+    """mixture + HCS + context + one transport solver node + its leaves."""
+    return {"mixture", f"hcs[{a}]", f"context[{a}]", f"{kind}[{a}]", *leaves}
+
+
+EXPECTED = {
+    "fig1": {"mixture", "dsmc"},
+    "fig2": {"mixture", "hcs[sonine-3.21]", "a2[sonine-3.21]", "hcs[sonine-3.24]",
+             "a2[sonine-3.24]"},
+    "fig3": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]",
+             "gamma[sonine-3.24]"},
+    "fig4": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]", "hcs[maxwellian]",
+             "temperature_ratio[maxwellian]"},
+    "fig6": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]"},
+    "fig6b": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]"},
+    "ternary_dilute": {"mixture", "hcs[sonine-3.24]", "gamma[sonine-3.24]"},
+    "ternary_dense": {"mixture", "hcs[sonine-3.24]", "gamma[sonine-3.24]"},
+    "diffusion": _transport("maxwellian", "D[maxwellian]", "DT[maxwellian]", kind="diffusion")
+    | {"diffusion[equipartition]", "D[equipartition]", "DT[equipartition]"},
+    "tracer": {"mixture", "tracer[maxwellian]", "tracer_D[maxwellian]",
+               "tracer[equipartition]", "tracer_D[equipartition]"},
+    "viscosity": _transport("maxwellian", "eta[maxwellian]", kind="shear")
+    | {"shear[equipartition]", "eta[equipartition]"},
+    "viscosity2d": _transport("maxwellian", "eta[maxwellian]", kind="shear")
+    | {"shear[equipartition]", "eta[equipartition]"},
+    "jenkins": _transport("maxwellian", "varpi[maxwellian]", kind="bulk"),
+    "om1": _transport("maxwellian", "varpi[maxwellian]", kind="bulk"),
+    "etab": _transport("maxwellian", "eta_b[maxwellian]", "eta_b_prime[maxwellian]",
+                       kind="bulk"),
+    "zetau": _transport("maxwellian", "zeta_U[maxwellian]", "zeta10[maxwellian]", kind="bulk"),
+}
+
+TINY_DSMC = {"particles": 200, "collisions_per_particle": 4, "replicas": 1, "seed": 3}
+
+
+def test_every_example_scene_has_an_expected_closure():
+    assert sorted(p.stem for p in SCENES.glob("*.toml")) == sorted(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_trace_is_exactly_the_dependency_closure(name):
+    scene = load(SCENES / f"{name}.toml")
+    if scene.dsmc:
+        scene = dataclasses.replace(scene, dsmc=TINY_DSMC)
+    result = run(scene)
+    assert len(result.evaluated) == len(set(result.evaluated)), "a node was computed twice"
+    assert set(result.evaluated) == EXPECTED[name]
+    assert set(result.skipped).isdisjoint(result.evaluated)
+    for key, value in result.data.items():
+        assert value.shape[: len(result.shape)] == result.shape, key
+        assert np.all(np.isfinite(value)), key
+    assert all(e.seconds >= 0 and e.peak_bytes >= 0 for e in result.trace)
+
+
+BINARY = """
+name = "t"
+outputs = {outputs}
+{extra}
+[mixture]
+d = 3
+masses = [5.0, 1.0]
+diameters = [1.0, 1.0]
+fractions = [0.5, 0.5]
+alpha = 0.9
+phi = {phi}
+
+[[sweep]]
+name = "alpha"
+parameter = "alpha"
+range = {{ start = 0.6, stop = 1.0, num = 5 }}
+
+[[sweep]]
+name = "m"
+parameter = "masses[1]"
+values = [0.5, 2.0, 5.0]
+"""
+
+
+def scene_text(outputs, phi=0.0, extra="") -> str:
+    return BINARY.format(outputs=json.dumps(outputs), phi=phi, extra=extra)
+
+
+def test_results_equal_the_direct_api_and_cartesian_order():
+    result = run(parse(scene_text(["gamma[maxwellian]", "a2[sonine-3.24]"])))
+    assert result.shape == (5, 3)
+    alpha, m = np.meshgrid(np.linspace(0.6, 1.0, 5), [0.5, 2.0, 5.0], indexing="ij")
+    masses = np.stack([m, np.ones_like(m)], axis=-1)
+    mixture = Mixture(masses, [1.0, 1.0], [0.5, 0.5], alpha[..., None, None] * np.ones((2, 2)))
+    np.testing.assert_array_equal(result.data["gamma[maxwellian]"],
+                                  hcs(mixture, "maxwellian").gamma)
+    np.testing.assert_array_equal(result.data["a2[sonine-3.24]"],
+                                  hcs(mixture, "sonine-3.24").a2)
+
+
+def test_chunking_does_not_change_results():
+    text = scene_text(["gamma[sonine-3.24]", "eta[maxwellian]"], phi=0.1)
+    whole = run(parse(text))
+    pieces = run(parse(text + "\n[run]\nchunk_size = 4\n"))
+    assert pieces.trace[0].chunks == 4
+    for key in whole.data:
+        np.testing.assert_array_equal(whole.data[key], pieces.data[key])
+
+
+def test_zip_and_set_expressions():
+    text = """
+outputs = ["gamma[maxwellian]"]
+combine = "zip"
+[mixture]
+masses = [1.0, 1.0]
+diameters = [1.0, 1.0]
+fractions = [0.5, 0.5]
+alpha = 0.8
+[[sweep]]
+name = "r"
+parameter = "diameters[1]"
+values = [0.5, 1.0, 2.0]
+set = { "fractions[1]" = "1/(1 + r**3)", "fractions[2]" = "r**3/(1 + r**3)" }
+[[sweep]]
+name = "a"
+parameter = "alpha[1,2]"
+values = [0.7, 0.8, 0.9]
+"""
+    result = run(parse(text))
+    assert result.shape == (3,)
+    r, a = np.array([0.5, 1.0, 2.0]), np.array([0.7, 0.8, 0.9])
+    alpha = np.full((3, 2, 2), 0.8)
+    alpha[:, 0, 1] = alpha[:, 1, 0] = a
+    x1 = 1 / (1 + r**3)
+    mixture = Mixture(np.ones((3, 2)), np.stack([r, np.ones(3)], -1),
+                      np.stack([x1, r**3 / (1 + r**3)], -1), alpha)
+    np.testing.assert_array_equal(result.data["gamma[maxwellian]"],
+                                  hcs(mixture, "maxwellian").gamma)
+
+
+def test_dilute_scene_uses_exact_dilute_values_without_transfer_terms():
+    bulk = ["varpi[maxwellian]", "eta_b[maxwellian]", "zeta_U[maxwellian]", "p_star[maxwellian]"]
+    dilute = run(parse(scene_text(bulk)))
+    assert set(dilute.evaluated) == {"mixture", *bulk}
+    mixture = Mixture([[5.0, 1.0]], [1.0, 1.0], [0.5, 0.5], 0.8)
+    reference = bulk_viscosity(mixture)
+    for name in bulk:
+        field = name.split("[")[0]
+        expected = np.broadcast_to(getattr(reference, field)[0], dilute.data[name].shape[2:])
+        np.testing.assert_allclose(dilute.data[name][0, 0], expected, rtol=0, atol=1e-15)
+    dense = run(parse(scene_text(bulk, phi=0.2)))
+    assert "bulk[maxwellian]" in dense.evaluated and "context[maxwellian]" in dense.evaluated
+
+
+@pytest.fixture()
+def kernel_calls(monkeypatch):
+    """Names of the generated kernels evaluated while the test runs."""
+    from granmix_sym.codegen.dispatch import kernel_modules
+
+    calls: set[str] = set()
+    for name, module in kernel_modules().items():
+        for attr in ("evaluate", "evaluate_generic"):
+            original = getattr(module, attr)
+
+            def spy(*args, _original=original, _name=name):
+                calls.add(_name)
+                return _original(*args)
+
+            monkeypatch.setattr(module, attr, spy)
+        table = dict(module.SPECIALISED)
+        for d, kernel in table.items():
+            monkeypatch.setitem(module.SPECIALISED, d,
+                                lambda *a, _k=kernel, _n=name: (calls.add(_n), _k(*a))[1])
+    return calls
+
+
+SONINE_KERNELS = {"hcs_sonine", "zeta1", "Lambda"}
+TRANSPORT_KERNELS = {"tau", "transfer", "nu_D", "gradient_source", "omega", "xi"}
+
+
+def test_maxwellian_gamma_scene_touches_no_sonine_or_transport_kernel(kernel_calls):
+    run(parse(scene_text(["gamma[maxwellian]"], phi=0.1)))
+    assert kernel_calls and not kernel_calls & (SONINE_KERNELS | TRANSPORT_KERNELS)
+
+
+def test_dilute_bulk_scene_evaluates_no_kernel(kernel_calls):
+    run(parse(scene_text(["eta_b[sonine-3.24]", "varpi[maxwellian]"])))
+    assert kernel_calls == set()
+
+
+def test_spy_sees_sonine_kernels(kernel_calls):
+    """The spy can fail: a Sonine scene does call the Sonine kernels."""
+    run(parse(scene_text(["gamma[sonine-3.24]"])))
+    assert kernel_calls & SONINE_KERNELS
+
+
+def test_writers_csv_json_netcdf_and_figure(tmp_path):
+    text = scene_text(["gamma[maxwellian]", "D[maxwellian]"],
+                      extra='[figure]\nquantities = ["gamma"]\n')
+    result = run(parse(text))
+    paths = write(result, tmp_path, formats=("csv", "json"))
+    with (tmp_path / "t.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 15
+    assert float(rows[4]["alpha"]) == 0.7 and float(rows[4]["m"]) == 2.0
+    assert float(rows[4]["gamma[maxwellian]_2"]) == result.data["gamma[maxwellian]"][1, 1, 1]
+    assert float(rows[4]["D[maxwellian]_1_2"]) == result.data["D[maxwellian]"][1, 1, 0, 1]
+    doc = json.loads((tmp_path / "t.json").read_text())
+    assert doc["shape"] == [5, 3] and doc["axes"]["m"] == [0.5, 2.0, 5.0]
+    assert [e["node"] for e in doc["trace"]] == list(result.evaluated)
+    assert (tmp_path / "t.png").read_bytes().startswith(b"\x89PNG") and len(paths) == 3
+    xr = pytest.importorskip("xarray")
+    pytest.importorskip("netCDF4")
+    write(result, tmp_path, formats=("netcdf",), figure=False)
+    dataset = xr.open_dataset(tmp_path / "t.nc")
+    assert dataset["gamma[maxwellian]"].dims == ("alpha", "m", "species")
+    np.testing.assert_array_equal(dataset["m"].values, [0.5, 2.0, 5.0])
+    np.testing.assert_array_equal(dataset["gamma[maxwellian]"].values,
+                                  result.data["gamma[maxwellian]"])
+    dataset.close()
+
+
+def test_cli_runs_a_scene_and_reports_the_trace(tmp_path, capsys):
+    path = tmp_path / "t.toml"
+    path.write_text(scene_text(["zeta[maxwellian]"]))
+    assert main([str(path), "--out", str(tmp_path / "out"), "--formats", "json"]) == 0
+    out = capsys.readouterr().out
+    assert "hcs[maxwellian]" in out and "skipped" in out and "t.json" in out
+    assert json.loads((tmp_path / "out" / "t.json").read_text())["scene"] == "t"
+
+
+def test_dask_path_equals_in_process_path():
+    pytest.importorskip("dask.distributed", reason="dask[distributed] is not installed")
+    text = scene_text(["gamma[sonine-3.24]", "eta[maxwellian]"], phi=0.1,
+                      extra="") + "\n[run]\nchunk_size = 4\n"
+    scene = parse(text)
+    local, distributed = run(scene), run(scene, dask=True)
+    assert local.evaluated == distributed.evaluated
+    assert distributed.trace[0].chunks == 4
+    for key in local.data:
+        np.testing.assert_array_equal(local.data[key], distributed.data[key])
