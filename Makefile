@@ -23,7 +23,7 @@ check: $(STAMP)
 	$(VPY) -m granmix_sym.codegen --check
 
 test: $(STAMP)
-	$(VPY) -m pytest
+	$(VPY) -m pytest -q
 
 demo: generate
 	$(VPY) -m granmix_sym.demo

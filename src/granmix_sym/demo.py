@@ -96,10 +96,30 @@ def check_eqs_7_21_7_22() -> float:
     return worst
 
 
+def check_hcs_limits() -> float:
+    """HCS solver: equivalent species (Eq. 3.27, gamma = 1) and the tracer ratio of Eq. 3.28."""
+    from granmix_sym import hcs
+
+    worst = 0.0
+    for a in (0.3, 0.6, 0.9):
+        res = hcs(Mixture([2.0, 2.0], [1.0, 1.0], [0.4, 0.6], a), approximation="sonine-3.24")
+        e27 = 16 * (1 - a) * (1 - 2 * a * a) / (25 + 72 - (57 - 24) * a - 2 * (1 - a) * a * a)
+        worst = max(worst, float(np.max(np.abs(res.gamma - 1))),
+                    float(np.max(np.abs(res.a2 / e27 - 1))))
+    for ratio in (0.5, 3.0):
+        for a12 in (0.5, 0.8):
+            mix = Mixture([ratio, 1.0], [1.0, 1.0], [0.0, 1.0], [[0.9, a12], [a12, 1.0]])
+            t12 = hcs(mix, approximation="maxwellian").temperature_ratio(0, 1)
+            e28 = (1 + a12) / (2 + (1 - a12) / ratio)
+            worst = max(worst, abs(float(t12) / e28 - 1))
+    return worst
+
+
 CHECKS: list[tuple[str, Callable[[], float], float]] = [
     ("zeta_i^(0), Eq. 3.18 (ternary, dense, d = 2, 3)", check_eq_3_18, 1e-13),
     ("monocomponent a2, Eqs. 3.26 / 3.27 (d = 2, 3, 4)", check_eqs_3_26_3_27, 1e-12),
     ("omega_11*, omega_12*, Eqs. 7.21-7.22 (d = 2, 3)", check_eqs_7_21_7_22, 1e-13),
+    ("HCS: equivalent species Eq. 3.27, tracer Eq. 3.28", check_hcs_limits, 1e-12),
 ]
 
 

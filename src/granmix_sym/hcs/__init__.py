@@ -1,0 +1,7 @@
+"""Homogeneous cooling state of polydisperse granular mixtures (review Sec. 3)."""
+
+from granmix_sym.hcs.newton import Status
+from granmix_sym.hcs.result import HCSResult
+from granmix_sym.hcs.solve import APPROXIMATIONS, hcs
+
+__all__ = ["APPROXIMATIONS", "HCSResult", "Status", "hcs"]
