@@ -17,18 +17,13 @@ import sys
 
 import numpy as np
 
-from granmix_sym.chi import PHI_MAX
+from granmix_sym.cliargs import RANGES, add_mixture_arguments, mixture_from_args
 from granmix_sym.dsmc.cli import register as register_dsmc
+from granmix_sym.hcs import APPROXIMATIONS, HCSResult, hcs
 from granmix_sym.scenes.cli import register as register_run
 from granmix_sym.transport.cli import register as register_transport
-from granmix_sym.hcs import APPROXIMATIONS, HCSResult, hcs
-from granmix_sym.mixture import FRACTION_TOL, Mixture
 
-_HCS_EPILOG = f"""\
-allowed ranges: masses and diameters finite and > 0; fractions in [0, 1] summing to 1 within
-{FRACTION_TOL:g} (0 is the exact tracer limit); restitution coefficients in [0, 1], the matrix
-symmetric; phi in [0, {PHI_MAX[3]:.4f}) for --dim 3 (spheres, chi_ij of Eq. 3.25) and
-[0, {PHI_MAX[2]:.4f}) for --dim 2 (disks, Eq. 7.25), phi = 0 for any other dimension >= 1.
+_HCS_EPILOG = RANGES + """
 Output: gamma_i = T_i/T (sum_i x_i gamma_i = 1), the second Sonine coefficients a2_i and the
 reduced cooling rate zeta* = zeta / (n sigma_bar^(d-1) sqrt(2T/m_bar)) (Eq. 3.8).
 Exit status: 0 converged, 1 not converged (result printed and flagged), 2 bad input."""
@@ -39,58 +34,13 @@ def _add_hcs(subparsers) -> None:
         "hcs", help="homogeneous cooling state: temperature ratios and Sonine coefficients",
         description="Solve the equal-cooling conditions Eq. 3.11 of the review for one mixture.",
         epilog=_HCS_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--masses", type=float, nargs="+", required=True, metavar="M",
-                   help="masses m_i, one per species (s >= 1); finite, > 0, any unit")
-    p.add_argument("--diameters", type=float, nargs="+", metavar="SIGMA",
-                   help="diameters sigma_i, one per species; finite, > 0 (default: all 1)")
-    p.add_argument("--fractions", type=float, nargs="+", metavar="X",
-                   help="mole fractions x_i in [0, 1], summing to 1 (default: all 1/s)")
-    alpha = p.add_mutually_exclusive_group(required=True)
-    alpha.add_argument("--alpha", type=float, metavar="A",
-                       help="common coefficient of restitution alpha_ij = A in [0, 1]")
-    alpha.add_argument("--alpha-matrix", type=float, nargs="+", metavar="A_IJ",
-                       help="the s*s coefficients alpha_ij in [0, 1], row-major "
-                            "(a11 a12 ... a1s a21 ...), symmetric")
-    p.add_argument("--phi", type=float, default=0.0,
-                   help="solid volume (d = 3) or area (d = 2) fraction, default 0 (dilute)")
-    p.add_argument("--dim", type=int, default=3, metavar="D",
-                   help="dimension d, an integer >= 1 (default 3)")
+    add_mixture_arguments(p)
     p.add_argument("--approximation", choices=APPROXIMATIONS, default="sonine-3.24",
                    help="maxwellian (a2 = 0, Eq. 3.18), sonine-3.21 or sonine-3.24 "
                         "(a2 from Eq. 3.21 or 3.24); default sonine-3.24")
     p.add_argument("--json", action="store_true",
                    help="print one JSON object with keys gamma, a2, zeta, converged")
     p.set_defaults(func=lambda args: _run_hcs(args, p))
-
-
-def _mixture(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Mixture:
-    """The Mixture of the options; every problem is reported with the option's name."""
-    s = len(args.masses)
-    diameters = args.diameters if args.diameters is not None else [1.0] * s
-    fractions = args.fractions if args.fractions is not None else [1.0 / s] * s
-    for option, values in (("--diameters", diameters), ("--fractions", fractions)):
-        if len(values) != s:
-            parser.error(f"{option} needs one value per species (s = {s} from --masses), "
-                         f"got {len(values)}")
-    if args.alpha_matrix is not None:
-        if len(args.alpha_matrix) != s * s:
-            parser.error(f"--alpha-matrix needs s*s = {s * s} values, got "
-                         f"{len(args.alpha_matrix)}")
-        alpha, alpha_option = np.array(args.alpha_matrix).reshape(s, s), "--alpha-matrix"
-    else:
-        alpha, alpha_option = np.full((s, s), args.alpha), "--alpha"
-    if not (np.all(np.isfinite(alpha)) and np.all((alpha >= 0.0) & (alpha <= 1.0))):
-        parser.error(f"{alpha_option} must lie in [0, 1] (coefficients of restitution), got "
-                     f"{np.ravel(alpha).tolist() if args.alpha is None else args.alpha}")
-    if args.dim < 1:
-        parser.error(f"--dim must be an integer >= 1, got {args.dim}")
-    options = {"masses": "--masses", "diameters": "--diameters", "fractions": "--fractions",
-               "alpha": alpha_option, "phi": "--phi", "d": "--dim"}
-    try:
-        return Mixture(args.masses, diameters, fractions, alpha, args.phi, args.dim)
-    except ValueError as exc:
-        name = str(exc).split()[0]
-        parser.error(f"{options.get(name, name)}: {exc}")
 
 
 def _finite(values: np.ndarray) -> list:
@@ -115,7 +65,7 @@ def _table(result: HCSResult) -> str:
 
 
 def _run_hcs(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    result = hcs(_mixture(args, parser), args.approximation)
+    result = hcs(mixture_from_args(args, parser), args.approximation)
     if args.json:
         print(json.dumps({"gamma": _finite(result.gamma), "a2": _finite(result.a2),
                           "zeta": _finite(result.zeta)[0], "converged": bool(result.converged)}))

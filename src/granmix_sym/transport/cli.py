@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
 import numpy as np
 
-from granmix_sym.chi import PHI_MAX
+from granmix_sym.cliargs import add_mixture_arguments, mixture_from_args
 from granmix_sym.mixture import Mixture
 from granmix_sym.transport.bulk import bulk_viscosity
 from granmix_sym.transport.diffusion import diffusion
@@ -28,20 +27,7 @@ DILUTE_ONLY = ("D", "DT")
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The options of the transport subcommand (the mixture options are those of `granmix hcs`)."""
-    p.add_argument("--masses", type=float, nargs="+", required=True,
-                   help="m_i > 0, one per species (only ratios matter)")
-    p.add_argument("--diameters", type=float, nargs="+", required=True,
-                   help="sigma_i > 0, one per species (only ratios matter)")
-    p.add_argument("--fractions", type=float, nargs="+", required=True,
-                   help="mole fractions x_i >= 0 summing to 1 (0: exact tracer)")
-    p.add_argument("--alpha", type=float, help="common coefficient of restitution in [0, 1]")
-    p.add_argument("--alpha-matrix", type=float, nargs="+", metavar="A_IJ",
-                   help="s*s symmetric restitution coefficients in [0, 1], row-major "
-                        "(instead of --alpha)")
-    p.add_argument("--phi", type=float, default=0.0,
-                   help="solid volume (d=3) or area (d=2) fraction in [0, densest packing); "
-                        "D and DT need 0")
-    p.add_argument("--dim", type=int, default=3, help="dimension d: 2 or 3 (default 3)")
+    add_mixture_arguments(p)
     p.add_argument("--approximation", default="maxwellian", choices=APPROXIMATIONS,
                    help="HCS approximation giving gamma_i (default maxwellian, Eq. 6.1)")
     p.add_argument("--quantities", default="eta,eta_b,varpi,zeta_U",
@@ -62,25 +48,8 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 def _mixture(args, parser) -> Mixture:
-    s = len(args.masses)
-    if len(args.diameters) != s or len(args.fractions) != s:
-        parser.error(f"--masses, --diameters and --fractions need one value per species "
-                     f"(got {s}, {len(args.diameters)}, {len(args.fractions)})")
-    if (args.alpha is None) == (args.alpha_matrix is None):
-        parser.error("give exactly one of --alpha A or --alpha-matrix (s*s values)")
-    if args.alpha_matrix is not None and len(args.alpha_matrix) != s * s:
-        parser.error(f"--alpha-matrix needs s*s = {s * s} values, got {len(args.alpha_matrix)}")
-    alpha = (np.array(args.alpha_matrix).reshape(s, s) if args.alpha_matrix is not None
-             else np.array(args.alpha))
-    if args.dim not in (2, 3):
-        parser.error(f"--dim must be 2 or 3, got {args.dim}")
-    if not (math.isfinite(args.phi) and 0.0 <= args.phi < PHI_MAX[args.dim]):
-        parser.error(f"--phi must lie in [0, {PHI_MAX[args.dim]:.4f}) for --dim {args.dim}, "
-                     f"got {args.phi}")
-    try:
-        return Mixture(args.masses, args.diameters, args.fractions, alpha, args.phi, args.dim)
-    except ValueError as exc:
-        parser.error(str(exc))
+    """The Mixture of the options (transport is derived for d = 2 and 3)."""
+    return mixture_from_args(args, parser, dims=(2, 3))
 
 
 def _quantities(args, parser, mixture: Mixture) -> list[str]:
