@@ -135,15 +135,28 @@ def test_numba_substeps_conserve_momentum_and_track_energy(d):
     rng = np.random.default_rng(5)
     mix = Mixture([4.0, 1.0], [2.0, 1.0], [0.3, 0.7], [[0.9, 0.7], [0.7, 0.5]], d=d)
     counts, offsets, u = _cell(mix, 5000, rng)
+    u /= np.sqrt(np.sum(np.repeat(mix.masses, counts) * np.sum(u * u, axis=1)) / (d * 5000))
     m_k = np.repeat(mix.masses, counts)
     types = PairTypes.build(mix, counts)
     omega = 3.0 * types.weight
-    p0, e0 = m_k @ u, 0.5 * np.sum(m_k * np.sum(u * u, axis=1))
+    p0, e0 = m_k @ u, 0.5 * np.sum(m_k * np.sum(u * u, axis=1))  # T = 2 e0 / (d N) = 1
     state = accel.seed_state(rng)
-    mark = np.zeros(5000, dtype=np.int64)
-    nc, elapsed, _ = accel.advance(u, offsets, counts, types.i, types.j, types.weight, types.rate,
-                                   types.alpha, types.mu_ij, types.m_red, omega,
-                                   np.zeros(types.i.size), 0.01, 5000.0, 0, mark, state, 1.0, 1.0)
-    assert nc >= 5000 and elapsed > 0
+    mark = np.zeros(5000, dtype=np.uint8)
+    nc, elapsed, loss, exposure = accel.advance(
+        u, offsets, counts, types.i, types.j, types.weight, types.rate, types.alpha,
+        types.mu_ij, types.m_red, omega, np.zeros(types.i.size), 0.01, 5000.0, 0, state, 1.0,
+        mark, 1.0)
+    assert nc >= 5000 and elapsed > 0 and 0 < exposure < elapsed
     np.testing.assert_allclose(m_k @ u, p0, atol=1e-12 * np.abs(m_k @ np.abs(u)).max())
-    assert 0.5 * np.sum(m_k * np.sum(u * u, axis=1)) < e0
+    e1 = 0.5 * np.sum(m_k * np.sum(u * u, axis=1))
+    assert 1.0 - e1 / e0 == pytest.approx(loss, rel=1e-10)  # bookkept loss = actual loss
+    u += [0.3, -0.2, 0.1][:d]  # a flow velocity, for the raw-sum formulas of accel.moments
+    flow, temps, a2 = accel.moments(u, offsets, counts, mix.masses)
+    ref_temps, ref_a2 = species_moments(u, offsets, counts, mix.masses)
+    np.testing.assert_allclose(temps, ref_temps, rtol=1e-12)
+    np.testing.assert_allclose(a2, ref_a2, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(flow, flow_velocity(u, counts, mix.masses), atol=1e-14)
+    with pytest.raises(ValueError, match="dtau too long"):  # more candidates than particles
+        accel.advance(u, offsets, counts, types.i, types.j, types.weight, types.rate,
+                      types.alpha, types.mu_ij, types.m_red, omega, np.zeros(types.i.size),
+                      100.0, 1e9, 0, state, 1.0, mark, 1.0)

@@ -14,10 +14,10 @@ import pytest
 from granmix_sym import Mixture
 from granmix_sym.dsmc import DsmcResult, accel, simulate
 from granmix_sym.dsmc.cli import checkpoint_path, main
-from granmix_sym.dsmc.figdata import fig1_series, hcs_points
+from granmix_sym.dsmc.figdata import Budget, fig1_series, figure_points, stationary_point
 
 MIX = Mixture([2.0, 1.0], [1.0, 1.2], [0.4, 0.6], 0.7)
-SMALL = dict(particles=2000, collisions_per_particle=10, replicas=2, seed=7)
+SMALL = dict(particles=2000, collisions_per_particle=10, replicas=2, seed=7, substep=0.02)
 BACKENDS = ["numpy", pytest.param("numba", marks=pytest.mark.skipif(
     not accel.AVAILABLE, reason="numba not installed"))]
 SERIES = ("gamma", "a2", "zeta", "t_over_t0", "log_temperature", "collisions_per_particle")
@@ -38,21 +38,27 @@ def test_same_seed_same_numbers_other_seed_other_numbers(backend):
     assert a.config["backend"] == backend
 
 
-@pytest.mark.parametrize("backend", BACKENDS)
-def test_interrupted_run_resumes_to_the_uninterrupted_result(tmp_path, backend):
-    ref = simulate(MIX, **SMALL, backend=backend)
+@pytest.mark.parametrize("backend,threads", [("numpy", 1), *[
+    pytest.param("numba", t, marks=pytest.mark.skipif(not accel.AVAILABLE,
+                                                       reason="numba not installed"))
+    for t in (1, 2)]])
+def test_interrupted_run_resumes_to_the_uninterrupted_result(tmp_path, backend, threads):
+    ref = simulate(MIX, **SMALL, backend=backend, threads=threads)
     ckpt = tmp_path / "run.checkpoint"
     calls = []
 
     def interrupt(fraction):
         calls.append(fraction)
-        if len(calls) == 25:  # inside the second replica
+        if fraction > 0.6:  # second replica (threads=1) or both replicas (threads=2) running
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        simulate(MIX, **SMALL, backend=backend, checkpoint=ckpt, progress=interrupt)
-    assert ckpt.exists() and 0.5 < calls[-1] < 1.0
-    res = simulate(MIX, **SMALL, backend=backend, checkpoint=ckpt, resume=True)
+        simulate(MIX, **SMALL, backend=backend, threads=threads, checkpoint=ckpt,
+                 progress=interrupt)
+    assert ckpt.exists() and 0.6 < calls[-1] < 1.0
+    # the thread count is not part of the run: resuming with another one gives the same numbers
+    res = simulate(MIX, **SMALL, backend=backend, threads=3 - threads, checkpoint=ckpt,
+                   resume=True)
     assert _same(ref, res)
     assert not ckpt.exists()
 
@@ -102,10 +108,10 @@ def test_cli_json_output_and_atomic_result_file(tmp_path, capsys):
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp files left
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_cli_killed_run_resumes_to_the_same_numbers(tmp_path, sig):
-    # a run of a few seconds with either backend (the CLI picks numba when it is installed)
-    n, cpp = ("40000", "100") if accel.AVAILABLE else ("4000", "60")
+def test_cli_killed_run_resumes_to_the_same_numbers(tmp_path):
+    # a run of a few seconds with either backend (the CLI picks numba when it is installed):
+    # Ctrl-C (SIGINT) after the progress bar has appeared, then --resume
+    n, cpp = ("40000", "250") if accel.AVAILABLE else ("4000", "60")
     args = [*BASE, "--particles", n, "--collisions-per-particle", cpp, "--replicas", "2",
             "--seed", "5", "--json"]
     ref = simulate(MIX, int(n), float(cpp), 2, 5).to_dict()
@@ -115,7 +121,7 @@ def test_cli_killed_run_resumes_to_the_same_numbers(tmp_path, sig):
     deadline = time.time() + 120
     while "%" not in seen and time.time() < deadline:  # the progress bar appears after 1 s
         seen += proc.stderr.read(1)
-    proc.send_signal(sig)
+    proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert checkpoint_path(out).exists() and not out.exists()
@@ -130,6 +136,23 @@ def test_cli_killed_run_resumes_to_the_same_numbers(tmp_path, sig):
     assert DsmcResult.load(out).collisions == ref["collisions"]
 
 
+def test_sigterm_writes_a_checkpoint_and_the_run_resumes(tmp_path):
+    """kill (SIGTERM) is handled like Ctrl-C: checkpoint at the next sample, then stop."""
+    ref = simulate(MIX, **SMALL)
+    ckpt = tmp_path / "run.checkpoint"
+    calls = []
+
+    def kill_self(fraction):
+        calls.append(fraction)
+        if len(calls) == 3:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    with pytest.raises(KeyboardInterrupt):
+        simulate(MIX, **SMALL, checkpoint=ckpt, progress=kill_self)
+    assert ckpt.exists() and len(calls) == 3
+    assert _same(ref, simulate(MIX, **SMALL, checkpoint=ckpt, resume=True))
+
+
 @pytest.mark.parametrize("args,needle", [
     (["--particles", "3"], "--particles"),
     (["--particles", "40", "--fractions", "0.99", "0.01"], "needs >= 2"),
@@ -140,6 +163,7 @@ def test_cli_killed_run_resumes_to_the_same_numbers(tmp_path, sig):
     (["--collisions-per-particle", "-5"], "--collisions-per-particle must be > 0"),
     (["--replicas", "0"], "--replicas must be >= 1"),
     (["--seed", "-1"], "--seed must be >= 0"),
+    (["--threads", "0"], "--threads must be >= 1"),
     (["--phi", "0.8"], "--phi must lie in [0, 0.7405)"),
     (["--phi", "-0.1"], "--phi must lie in [0,"),
     (["--dim", "4"], "--dim must be 2 or 3"),
@@ -192,13 +216,56 @@ def test_numpy_and_numba_backends_agree_statistically():
     assert abs(a.zeta_mean - b.zeta_mean) < 3 * math.hypot(a.zeta_stderr, b.zeta_stderr)
 
 
+TINY = Budget(particles=600, replicas=2, collisions_per_particle=3,
+              fig1_collisions_per_particle=3)
+
+
 def test_figure_hooks_return_series_and_points():
-    series = fig1_series(particles=600, replicas=2, collisions_per_particle=3, backend="numpy",
-                         substep=0.05)
+    series = fig1_series(TINY, backend="numpy", substep=0.05)
     assert set(series) == {(0.5, 0.5), (0.5, 0.8), (10.0, 0.5), (10.0, 0.8)}
     s = series[(10.0, 0.5)]
     assert s["t_over_t0"].shape == s["ratio"].shape == s["ratio_stderr"].shape
     assert s["ratio"][0] == pytest.approx(1.0) and s["ratio"][-1] > 1.5
-    pts = hcs_points([MIX], particles=600, replicas=2, collisions_per_particle=3,
-                     backend="numpy", substep=0.05)
-    assert pts[0]["ratio"] > 1.0 and len(pts[0]["gamma"]) == 2
+    pt = stationary_point(MIX, TINY, backend="numpy", substep=0.05)
+    assert pt["ratio"] > 1.0 and len(pt["gamma"]) == len(pt["a2_stderr"]) == 2
+
+
+def test_figure_points_cover_the_captions():
+    pts = figure_points()
+    assert len({p.key for p in pts}) == len(pts)
+    count = {f: sum(p.figure == f for p in pts) for f in {p.figure for p in pts}}
+    assert count == {"fig2_fig3": 27, "fig4": 6, "ternary_dilute": 9, "ternary_dense": 9,
+                     "fig6a": 28, "fig6b": 20}
+    for p in pts:
+        mix = p.mixture()
+        if p.figure == "fig6b":  # equal species volume fractions x_1 sigma_1^3 = x_2 sigma_2^3
+            x, sig = mix.fractions, mix.diameters
+            assert x[0] * sig[0] ** 3 == pytest.approx(x[1] * sig[1] ** 3)
+
+
+def test_dsmc_points_cache_is_filled_once_and_resumable(tmp_path, monkeypatch):
+    from granmix_sym.figures import dsmc_points
+
+    chosen = [p for p in figure_points() if p.figure == "fig4"][:2]
+    monkeypatch.setattr(dsmc_points, "figure_points", lambda: chosen)
+    monkeypatch.setattr(dsmc_points, "QUICK", TINY)
+    calls = []
+    real = dsmc_points.stationary_point
+
+    def counted(mixture, budget, seed):
+        calls.append(mixture)
+        return real(mixture, budget, seed, backend="numpy", substep=0.05)
+
+    monkeypatch.setattr(dsmc_points, "stationary_point", counted)
+    monkeypatch.setattr(dsmc_points, "fig1_series",
+                        lambda budget, seed: fig1_series(budget, seed, backend="numpy",
+                                                         substep=0.05))
+    (path,) = dsmc_points.main(tmp_path, log=open(os.devnull, "w"))
+    assert len(calls) == 2 and path.exists()
+    got = dsmc_points.points(tmp_path, "fig4")
+    assert [p["x"] for p in got] == [p.x for p in chosen] and got[0]["ratio"] > 0
+    assert set(dsmc_points.load(tmp_path)["fig1"]) == {
+        dsmc_points.fig1_label(m, a) for m, a in ((0.5, 0.5), (0.5, 0.8), (10.0, 0.5),
+                                                   (10.0, 0.8))}
+    dsmc_points.main(tmp_path, log=open(os.devnull, "w"))  # everything cached
+    assert len(calls) == 2

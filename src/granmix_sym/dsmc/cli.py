@@ -43,6 +43,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="run length in collisions per particle")
     p.add_argument("--replicas", type=int, default=5, help="independent replicas")
     p.add_argument("--seed", type=int, default=1, help="random seed (>= 0)")
+    p.add_argument("--threads", type=int, help="replicas run in parallel (default: one per core "
+                   "with numba); the numbers do not depend on it")
     p.add_argument("--output", help="write the result (.npz) here; checkpoints go beside it")
     p.add_argument("--resume", action="store_true", help="continue from the checkpoint of --output")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -96,6 +98,8 @@ def _check_counts(args, parser, mixture: Mixture) -> None:
         parser.error(f"--replicas must be >= 1, got {args.replicas}")
     if args.seed < 0:
         parser.error(f"--seed must be >= 0, got {args.seed}")
+    if args.threads is not None and args.threads < 1:
+        parser.error(f"--threads must be >= 1, got {args.threads}")
     if args.resume and args.output is None:
         parser.error("--resume needs --output (the checkpoint lives beside it)")
     counts = species_counts(mixture.fractions, args.particles)
@@ -155,7 +159,8 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     bar = ProgressBar()
     try:
         res = simulate(mixture, args.particles, args.collisions_per_particle, args.replicas,
-                       args.seed, checkpoint=ckpt, resume=args.resume, progress=bar)
+                       args.seed, checkpoint=ckpt, resume=args.resume, progress=bar,
+                       threads=args.threads)
     except KeyboardInterrupt:
         bar.close()
         where = f"; checkpoint in {ckpt}, continue with --resume" if ckpt else ""

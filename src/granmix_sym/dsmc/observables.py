@@ -3,11 +3,13 @@
 * Per-species moments of a cell: T_i, gamma_i = T_i/T and the second Sonine coefficient
   a2_i = (d/(d+2)) <V^4>_i / <V^2>_i^2 - 1 (Eq. 3.16 with theta_i of Eq. 3.15).
 * Transient cut: MSER-5 (White 1997, the Marginal Standard Error Rule on batch means of 5
-  samples), applied to the replica-averaged series of every gamma_i, a2_i and of the reduced
-  cooling rate, searched in the first half of the run. Since the MSER statistic of a stationary
-  stretch is flat up to noise (relative scatter ~ sqrt(2/k) for k batches), each series is cut
-  at the earliest batch whose MSER is within sqrt(2/k) of the minimum; the run's cut is the
-  latest of these.
+  samples), pooled over the replicas, applied to the series of every gamma_i, a2_i and of the
+  reduced cooling rate, searched in the first half of the run. Since the MSER statistic of a
+  stationary stretch is flat up to noise (relative scatter ~ sqrt(2 s/(R k)) for k batches of
+  statistical inefficiency s in R replicas), each series is cut at the earliest batch whose
+  MSER is within two such standard deviations of the minimum; the run's cut is the latest of
+  these. (MSER of the replica-averaged series with a one-sigma band put the cut at random late
+  local minima of the slowly fluctuating a2 of mixtures.)
 * Error bars: for every replica the time average of the stationary part and its block-averaging
   error (Flyvbjerg-Petersen: the largest error over block sizes that leave >= 8 blocks); the
   reported standard error of the replica mean is the larger of the replica-to-replica estimate
@@ -21,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 MSER_BATCH = 5
+MSER_SIGMAS = 1.0  # a start is accepted when its MSER is within 1 sigma of the minimum
 MIN_BLOCKS = 8
 
 
@@ -49,26 +52,42 @@ def flow_velocity(u: np.ndarray, counts: np.ndarray, masses: np.ndarray) -> np.n
 
 
 def mser_cut(x: np.ndarray, batch: int = MSER_BATCH) -> int:
-    """MSER-b truncation index of a series x (n,), in samples: the earliest start (first half of
-    the series) whose squared standard error of the remaining mean is within its noise,
-    sqrt(2/k), of the minimum (k = batches kept)."""
-    nb = x.size // batch
+    """MSER-b truncation index, in samples, of the R replica series x (R, n) (or one, (n,)).
+
+    MSER(c) = sum_r sum_(b >= c) (y_rb - mean_r)^2 / (R k^2) over the batch means y_rb of the
+    kept batches b = c..nb-1 (k of them, mean_r per replica): the squared standard error of the
+    kept mean, which a transient inflates. Pooling the replicas (rather than averaging their
+    series) divides the noise of the statistic by sqrt(R). The cut is the earliest start in the
+    first half whose MSER is within MSER_SIGMAS times its noise, sqrt(2 s / (R k)), of the
+    minimum; s is the statistical inefficiency (in batches) of the second half."""
+    x = np.atleast_2d(x)
+    r, nb = x.shape[0], x.shape[1] // batch
     if nb < 4:
         return 0
-    y = x[: nb * batch].reshape(nb, batch).mean(axis=1)
-    tail = y[::-1]
+    y = x[:, : nb * batch].reshape(r, nb, batch).mean(axis=2)
+    tail = y[:, ::-1]
     k = np.arange(1, nb + 1)
-    csum = np.cumsum(tail)
-    csum2 = np.cumsum(tail * tail)
-    var_sum = csum2 - csum * csum / k  # sum of squared deviations of the last k batches
-    mser = (var_sum / (k * k))[::-1][: nb // 2 + 1]  # index c: batches c..nb-1 kept
+    csum = np.cumsum(tail, axis=1)
+    csum2 = np.cumsum(tail * tail, axis=1)
+    var_sum = np.sum(csum2 - csum * csum / k, axis=0)  # squared deviations, last k batches
+    mser = (var_sum / (r * k * k))[::-1][: nb // 2 + 1]  # index c: batches c..nb-1 kept
     kept = nb - np.arange(mser.size)
-    c = int(np.argmax(mser <= mser.min() * (1.0 + np.sqrt(2.0 / kept))))
+    half = x[:, x.shape[1] // 2:]
+    per_batch = max(1.0, float(np.mean([statistical_inefficiency(h) for h in half])) / batch)
+    noise = np.sqrt(2.0 * per_batch / (r * kept))
+    c = int(np.argmax(mser <= mser.min() * (1.0 + MSER_SIGMAS * noise)))
     return c * batch
 
 
+def statistical_inefficiency(x: np.ndarray) -> float:
+    """s = (block standard error / naive standard error)^2 >= 1 of a series x (n,): the number
+    of consecutive samples that carry one sample's worth of independent information."""
+    naive = float(np.std(x, ddof=1) / np.sqrt(x.size)) if x.size > 1 else 0.0
+    return max(1.0, (block_stderr(x) / naive) ** 2) if naive > 0 else 1.0
+
+
 def transient_cut(series: list[np.ndarray]) -> int:
-    """Latest MSER-5 cut over a list of (n,) replica-averaged series."""
+    """Latest MSER-5 cut over a list of (R, n) replica series."""
     return max(mser_cut(x) for x in series if np.all(np.isfinite(x)))
 
 

@@ -48,10 +48,8 @@ class DsmcResult:
 
     def __post_init__(self):
         s = self.gamma.shape[-1]
-        averaged = [self.gamma[:, :, i].mean(axis=0) for i in range(s)]
-        averaged += [self.a2[:, :, i].mean(axis=0) for i in range(s)]
-        zeta_cut = transient_cut([self.zeta.mean(axis=0)]) + 1
-        cut = max(transient_cut(averaged), zeta_cut)
+        per_species = [self.gamma[:, :, i] for i in range(s)] + [self.a2[:, :, i] for i in range(s)]
+        cut = max(transient_cut(per_species), transient_cut([self.zeta]) + 1)
         g, a, z = stationary(self.gamma, cut), stationary(self.a2, cut), stationary(self.zeta, cut)
         for name, value in (
             ("cut", cut),

@@ -1,25 +1,38 @@
 """Run loop of the homogeneous single-cell DSMC (review Sec. 4.1): time axes, replicas,
 checkpoint and resume.
 
-Time scheme (scaled form). Velocities are stored in units that keep the total temperature at
-T = 1: they are rescaled to T = 1 at every sample (every ``sample_every`` collisions per
-particle), and the factor is carried in Lambda(t), physical velocity = Lambda x stored velocity.
-Since the hard-sphere collision rate is proportional to |g|, a stored-time step dtau is the
-physical step dt = dtau / Lambda, so the physical time t (and t/t0, t0 = l_11/v_th,1(0)) is
-accumulated exactly, and T(t) = Lambda^2 T_stored. The sub-step dtau is chosen at every sample
-so that the expected number of collisions per particle per sub-step is ``substep``
-(Maxwellian collision frequencies at the current T_i); with T fixed this makes the sub-step a
-fixed fraction of the mean free time, as the review's Delta t = 3e-3 l_11/v_th,1(t) does, without
-the underflow of T(t) and with omega_max staying meaningful throughout.
+Time scheme (scaled form). Velocities are stored in units that keep the total temperature of
+order 1: whenever the stored T leaves [RESCALE_BELOW, 1/RESCALE_BELOW] at a sample, the stored
+velocities are rescaled to T = 1, and the factor is carried in Lambda(t), physical velocity =
+Lambda x stored velocity. Since the hard-sphere collision rate is proportional to |g|, a
+stored-time step dtau is the physical step dt = dtau / Lambda, so the physical time t (and
+t/t0, t0 = l_11/v_th,1(0)) is accumulated exactly, and T(t) = Lambda^2 T_stored. At every sample
+(every ``sample_every`` collisions per particle) the majorants omega_max follow the thermal speed
+(x sqrt(T_new/T_old)), and the sub-step dtau is set so that the expected number of collisions
+per particle per sub-step is ``substep`` (Maxwellian collision frequencies at the current T_i).
+This is the same process as rescaling to T = 1 at every sample, without a pass over the
+velocities per sample; the sub-step is a fixed fraction of the mean free time, as the review's
+Delta t = 3e-3 l_11/v_th,1(t) is, without the underflow of T(t).
+
+Sub-step bias. Disjoint candidates make a sub-step an explicit (Euler-like) step of the master
+equation: stationary values carry a bias linear in the sub-step length eps (expected
+collisions per particle per sub-step). The numba backend pays almost nothing per sub-step, so
+its default eps = 3e-4 makes the bias negligible (|a2 bias| < 1e-4, see docs/dsmc.md); the
+NumPy backend, whose sub-step costs ~40 array calls, defaults to eps = 3e-3.
+
+Replicas are independent (own seed, own RNG streams) and, with the numba backend, run in
+parallel threads (the kernels release the GIL); the numbers do not depend on the thread count.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import signal
 import threading
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,8 +47,11 @@ from granmix_sym.mixture import Mixture
 
 MAX_CANDIDATE_FRACTION = 0.5  # at most this fraction of a species is a candidate per sub-step
 OMEGA_MAX_START = 5.0  # initial omega_max: 5 x rms relative-velocity component (then updated)
-CHECKPOINT_VERSION = 1
+CHECKPOINT_VERSION = 2
 BACKENDS = ("auto", "numpy", "numba")
+DEFAULT_SUBSTEP = {"numba": 3e-4, "numpy": 3e-3}
+"""Default sub-step eps (expected collisions per particle per sub-step) of each backend."""
+RESCALE_BELOW = 1e-4  # stored velocities are rescaled to T = 1 when T < this (or T > 1/this)
 
 
 def species_counts(fractions: np.ndarray, particles: int) -> np.ndarray:
@@ -91,6 +107,14 @@ def _resolve_backend(backend: str) -> str:
     return backend
 
 
+def mean_free_path_11(mixture: Mixture, x1: float) -> float:
+    """l_11 = 1/(sqrt(2) B_(d-1) n_1 chi_11 sigma_1^(d-1)) at number density n = 1 (review
+    Sec. 4.1; B_(d-1) = pi for spheres, 2 for disks, see collide.unit_ball_volume)."""
+    d = mixture.d
+    return 1.0 / (math.sqrt(2.0) * unit_ball_volume(d - 1) * x1 * float(mixture.chi[0, 0])
+                  * float(mixture.diameters[0]) ** (d - 1))
+
+
 def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sample_every,
                 backend) -> _Setup:
     if mixture.batch_shape != ():
@@ -101,8 +125,11 @@ def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sampl
     d, s = mixture.d, mixture.s
     if d not in SUPPORTED_DIMS:
         raise ValueError(f"d must be one of {SUPPORTED_DIMS} for the DSMC, got {d}")
+    backend = _resolve_backend(backend)
     particles = _check_int("particles", particles, 2 * s)
     cpp = _check_positive("collisions_per_particle", collisions_per_particle)
+    if substep_ is None:
+        substep_ = DEFAULT_SUBSTEP[backend]
     substep_ = _check_positive("substep", substep_, 0.5)
     sample_every = _check_positive("sample_every", sample_every)
     counts = species_counts(mixture.fractions, particles)
@@ -118,8 +145,7 @@ def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sampl
     x = counts / particles
     temps0 = temps0 / np.dot(x, temps0)  # T(0) = 1
     k = max(1, round(cpp / sample_every))
-    ball = unit_ball_volume(d - 1)
-    l11 = 1.0 / (math.sqrt(2.0) * ball * x[0] * mixture.chi[0, 0] * mixture.diameters[0] ** (d - 1))
+    l11 = mean_free_path_11(mixture, float(x[0]))
     return _Setup(
         mixture=mixture,
         counts=counts,
@@ -130,7 +156,7 @@ def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sampl
         substep=substep_,
         t0=l11 / math.sqrt(2.0 * temps0[0] / mixture.masses[0]),
         nu_factor=float(mixture.sigma_bar ** (d - 1) * math.sqrt(2.0 / mixture.m_bar)),
-        backend=_resolve_backend(backend),
+        backend=backend,
     )
 
 
@@ -156,22 +182,24 @@ def _config(setup: _Setup, replicas: int, seed: int) -> dict:
 
 
 class _Replica:
-    """One independent DSMC cell: velocities, majorants, RNG, clocks and its time series."""
+    """One independent DSMC cell: velocities u (N, d), majorants, RNG, clocks and its time
+    series; ``mark`` is the work array of the sub-step's disjoint draws (int64 "free" markers
+    for collide.substep, uint8 stamps for accel.advance)."""
 
     def __init__(self, setup: _Setup, rng: np.random.Generator, state: dict | None = None):
         self.setup = setup
         self.rng = rng
-        ns, s = setup.targets.size, setup.counts.size
+        ns, s, d = setup.targets.size, setup.counts.size, setup.mixture.d
         m = setup.mixture.masses
-        numba_backend = setup.backend == "numba"
-        self.mark = np.full(setup.n, 0 if numba_backend else np.iinfo(np.int64).max, np.int64)
+        self.numba = setup.backend == "numba"
+        self.mark = (np.zeros(setup.n, np.uint8) if self.numba
+                     else np.full(setup.n, np.iinfo(np.int64).max, np.int64))
         self.xoshiro = None
         if state is not None:
             self._restore(state)
             return
         self.cpp, self.t, self.logt = np.zeros(ns), np.zeros(ns), np.zeros(ns)
         self.gamma, self.a2, self.zeta = np.zeros((ns, s)), np.zeros((ns, s)), np.zeros(ns - 1)
-        d = setup.mixture.d
         self.u = rng.standard_normal((setup.n, d))
         for i in range(s):
             blk = self.u[setup.offsets[i]:setup.offsets[i] + setup.counts[i]]
@@ -185,15 +213,17 @@ class _Replica:
         self.k = 0
         self.time = 0.0
         self.log_lambda = 0.0
-        if numba_backend:
+        self.temp = 1.0
+        if self.numba:
             self.xoshiro = accel.seed_state(rng)
-        self._record(0, *species_moments(self.u, setup.offsets, setup.counts, m), zeta=None)
+        self._record(0, zeta=None)
 
     # --- state -----------------------------------------------------------------------------
     _ARRAYS = ("cpp", "t", "logt", "gamma", "a2", "zeta", "u", "omega_max", "carry")
-    _SCALARS = ("collisions", "k", "time", "log_lambda", "dtau")
+    _SCALARS = ("collisions", "k", "time", "log_lambda", "temp", "dtau")
 
     def state(self) -> dict:
+        """Everything needed to continue this replica bit for bit (checkpoint content)."""
         out = {name: getattr(self, name) for name in self._ARRAYS}
         out["scalars"] = to_json_array({name: getattr(self, name) for name in self._SCALARS})
         out["rng"] = to_json_array(self.rng.bit_generator.state)
@@ -210,14 +240,29 @@ class _Replica:
         if "xoshiro" in state:
             self.xoshiro = np.array(state["xoshiro"])
 
+    def series(self) -> dict:
+        """The finished replica's time series and collision count."""
+        out = {k: getattr(self, k) for k in _SERIES_KEYS}
+        out["collisions"] = np.asarray(self.collisions)
+        return out
+
     @property
     def done(self) -> bool:
         return self.k == self.setup.targets.size - 1
 
     # --- dynamics ----------------------------------------------------------------------------
-    def _record(self, k: int, temps: np.ndarray, a2: np.ndarray, zeta: float | None) -> None:
-        """Sample k from the moments T_i, a2_i; then rescale to T = 1 and set the sub-step."""
+    def _moments(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         st = self.setup
+        if self.numba:
+            return accel.moments(self.u, st.offsets, st.counts, st.mixture.masses)
+        temps, a2 = species_moments(self.u, st.offsets, st.counts, st.mixture.masses)
+        return flow_velocity(self.u, st.counts, st.mixture.masses), temps, a2
+
+    def _record(self, k: int, zeta: float | None) -> None:
+        """Sample k (T_i, a2_i of Eq. 3.16); let omega_max follow the thermal speed, rescale
+        the stored velocities if T left its range, and set the sub-step."""
+        st = self.setup
+        flow, temps, a2 = self._moments()
         temp = float(np.dot(st.counts, temps) / st.n)
         self.cpp[k] = 2.0 * self.collisions / st.n
         self.t[k] = self.time / st.t0
@@ -225,10 +270,16 @@ class _Replica:
         self.gamma[k], self.a2[k] = temps / temp, a2
         if zeta is not None:
             self.zeta[k - 1] = zeta
-        self.u -= flow_velocity(self.u, st.counts, st.mixture.masses)
-        self.u *= 1.0 / math.sqrt(temp)
-        self.log_lambda += 0.5 * math.log(temp)
-        self.dtau = self._substep_length(temps / temp)
+            self.omega_max *= math.sqrt(temp / self.temp)
+        self.temp = temp
+        if not RESCALE_BELOW < temp < 1.0 / RESCALE_BELOW:
+            factor = 1.0 / math.sqrt(temp)
+            self.u -= flow
+            self.u *= factor
+            self.omega_max *= factor
+            self.log_lambda += 0.5 * math.log(temp)
+            self.temp, temps = 1.0, temps / temp
+        self.dtau = self._substep_length(temps)
 
     def _substep_length(self, temps: np.ndarray) -> float:
         """dtau giving `substep` expected collisions per particle (Maxwellian rates at T_i),
@@ -246,38 +297,36 @@ class _Replica:
         return min(dtau, MAX_CANDIDATE_FRACTION * float(np.min(st.counts / per_species)))
 
     def advance(self) -> None:
-        """Collide until the next sample target (collisions per particle), then sample."""
+        """Collide until the next sample target (collisions per particle), then sample.
+
+        The interval's reduced cooling rate is zeta* = (T_start - T_end)/sum_k T_k nu(T_k) dtau
+        in stored units (accel.advance explains why this is unbiased)."""
         st = self.setup
         target = st.targets[self.k + 1] * st.n / 2.0
-        lam = math.exp(self.log_lambda)
-        if self.xoshiro is not None:
+        if self.numba:
             t = st.types
-            self.collisions, elapsed, nu_dt = accel.advance(
+            self.collisions, elapsed, loss, exposure = accel.advance(
                 self.u, st.offsets, st.counts, t.i, t.j, t.weight, t.rate, t.alpha, t.mu_ij,
                 t.m_red, self.omega_max, self.carry, self.dtau, target, self.collisions,
-                self.mark, self.xoshiro, st.nu_factor, lam)
+                self.xoshiro, st.nu_factor, self.mark, self.temp)
         else:
-            elapsed, nu_dt = self._advance_numpy(target, lam)
-        self.time += elapsed
-        temps, a2 = species_moments(self.u, st.offsets, st.counts, st.mixture.masses)
-        t_end = float(np.dot(st.counts, temps) / st.n)
+            elapsed, loss, exposure = self._advance_numpy(target)
+        self.time += elapsed * math.exp(-self.log_lambda)  # dt = dtau / Lambda
         self.k += 1
-        self._record(self.k, temps, a2, zeta=-math.log(t_end) / nu_dt)
+        self._record(self.k, zeta=loss / exposure)
 
-
-    def _advance_numpy(self, target: float, lam: float) -> tuple[float, float]:
+    def _advance_numpy(self, target: float) -> tuple[float, float, float]:
         st = self.setup
-        temp, nu_dt, elapsed = 1.0, 0.0, 0.0
+        temp, exposure, elapsed = self.temp, 0.0, 0.0
         scale = 2.0 / (st.n * st.mixture.d)
         while self.collisions < target:
             nc, de = substep(self.u, st.offsets, st.counts, st.types, self.omega_max,
                              self.carry, self.dtau, self.rng, self.mark)
             self.collisions += nc
-            new = temp + scale * de
-            nu_dt += self.dtau * st.nu_factor * 0.5 * (math.sqrt(temp) + math.sqrt(max(new, 0.0)))
-            temp = new
-            elapsed += self.dtau / lam
-        return elapsed, nu_dt
+            exposure += temp * st.nu_factor * math.sqrt(temp) * self.dtau
+            temp += scale * de
+            elapsed += self.dtau
+        return elapsed, self.temp - temp, exposure
 
 
 class _StopFlag:
@@ -304,29 +353,35 @@ class _StopFlag:
             signal.signal(sig, old)
 
 
-def _write_checkpoint(path: Path, config: dict, finished: list[dict], current: _Replica) -> None:
-    arrays = {"config": to_json_array(config), "finished": np.asarray(len(finished))}
-    for r, rep in enumerate(finished):
-        arrays.update({f"r{r}_{k}": v for k, v in rep.items()})
-    arrays.update({f"cur_{k}": v for k, v in current.state().items()})
+_SERIES_KEYS = ("cpp", "t", "logt", "gamma", "a2", "zeta")
+_NOT_STARTED, _RUNNING, _FINISHED = 0, 1, 2
+
+
+def _write_checkpoint(path: Path, config: dict, slots: list) -> None:
+    """slots[r]: None (not started), a running _Replica, or the finished series dict."""
+    status = [_NOT_STARTED if v is None else _FINISHED if isinstance(v, dict) else _RUNNING
+              for v in slots]
+    arrays = {"config": to_json_array(config), "status": np.asarray(status)}
+    for r, slot in enumerate(slots):
+        if slot is not None:
+            part = slot if isinstance(slot, dict) else slot.state()
+            arrays.update({f"r{r}_{k}": v for k, v in part.items()})
     atomic_savez(path, arrays)
 
 
-def _read_checkpoint(path: Path, config: dict) -> tuple[list[dict], dict | None]:
+def _read_checkpoint(path: Path, config: dict) -> list[tuple[int, dict]]:
     data = load_npz(path)
     saved = from_json_array(data["config"])
     diff = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
     if diff:
         raise ValueError(f"checkpoint {path} belongs to a different run ({', '.join(diff)} differ)")
-    finished = [
-        {k[len(f"r{r}_"):]: v for k, v in data.items() if k.startswith(f"r{r}_")}
-        for r in range(int(data["finished"]))
-    ]
-    current = {k[4:]: v for k, v in data.items() if k.startswith("cur_")}
-    return finished, current or None
+    return [(int(code), {k[len(f"r{r}_"):]: v for k, v in data.items() if k.startswith(f"r{r}_")})
+            for r, code in enumerate(data["status"])]
 
 
-_SERIES_KEYS = ("cpp", "t", "logt", "gamma", "a2", "zeta")
+def default_threads(backend: str, replicas: int) -> int:
+    """Threads for the replicas: one per core with the numba backend (nogil kernels), else 1."""
+    return min(replicas, os.cpu_count() or 1) if backend == "numba" else 1
 
 
 def simulate(
@@ -337,13 +392,14 @@ def simulate(
     seed: int = 1,
     T0=None,
     *,
-    substep: float = 0.003,
+    substep: float | None = None,
     sample_every: float = 0.5,
     checkpoint: str | Path | None = None,
     resume: bool = False,
     checkpoint_interval: float = 30.0,
     progress: Callable[[float], None] | None = None,
     backend: str = "auto",
+    threads: int | None = None,
 ) -> DsmcResult:
     """Homogeneous DSMC of the Enskog-Boltzmann equation (3.1) for a mixture (review Sec. 4.1).
 
@@ -352,57 +408,78 @@ def simulate(
     independent cells holds ``particles`` particles (N_i = x_i N by largest remainders), starts
     from Maxwellians at temperatures proportional to T0 (default equal) and runs for
     ``collisions_per_particle`` (2 x collisions / N). ``substep`` is the expected number of
-    collisions per particle per sub-step (disjoint pairs within a sub-step; see docs/dsmc.md for
-    its measured bias), ``sample_every`` the sampling and rescaling interval in collisions per
-    particle. With ``checkpoint`` the state is saved there atomically every
-    ``checkpoint_interval`` seconds and on SIGINT/SIGTERM (or a KeyboardInterrupt raised by
-    ``progress``), after which KeyboardInterrupt propagates; ``resume=True`` continues from that
-    file and ends with the same numbers as an uninterrupted run. ``progress(fraction)`` is called
-    after every sample. Same seed, same numbers.
+    collisions per particle per sub-step (disjoint pairs within a sub-step; default
+    DEFAULT_SUBSTEP of the backend, see docs/dsmc.md for the measured bias), ``sample_every``
+    the sampling and rescaling interval in collisions per particle. With ``checkpoint`` the
+    state is saved there atomically every ``checkpoint_interval`` seconds and on SIGINT/SIGTERM
+    (or a KeyboardInterrupt raised by ``progress``), after which KeyboardInterrupt propagates;
+    ``resume=True`` continues from that file and ends with the same numbers as an
+    uninterrupted run. ``progress(fraction)`` is called after every sample. ``threads``
+    replicas run at a time (default: default_threads). Same seed, same numbers, whatever the
+    thread count.
     """
     setup = _make_setup(mixture, particles, collisions_per_particle, T0, substep, sample_every,
                         backend)
     replicas = _check_int("replicas", replicas, 1)
     seed = _check_int("seed", seed, 0)
+    threads = default_threads(setup.backend, replicas) if threads is None else _check_int(
+        "threads", threads, 1)
     config = _config(setup, replicas, seed)
     ckpt = Path(checkpoint) if checkpoint is not None else None
-    finished: list[dict] = []
-    current = None
-    if resume and ckpt is not None and ckpt.exists():
-        finished, current = _read_checkpoint(ckpt, config)
     children = np.random.SeedSequence(seed).spawn(replicas)
+
+    def generator(r: int) -> np.random.Generator:
+        return np.random.Generator(np.random.PCG64(children[r]))
+
+    slots: list = [None] * replicas
+    if resume and ckpt is not None and ckpt.exists():
+        for r, (code, part) in enumerate(_read_checkpoint(ckpt, config)):
+            if code == _FINISHED:
+                slots[r] = part
+            elif code == _RUNNING:
+                slots[r] = _Replica(setup, generator(r), part)
     steps = setup.targets.size - 1
     start = time.perf_counter()
     last_save = start
-    with _StopFlag(ckpt is not None) as stop:
-        for r in range(len(finished), replicas):
-            rng = np.random.Generator(np.random.PCG64(children[r]))
-            rep = _Replica(setup, rng, current)
-            current = None
-            while not rep.done:
-                rep.advance()
-                try:
-                    if progress is not None:
-                        progress((r * steps + rep.k) / (replicas * steps))
-                    if stop.requested:
-                        raise KeyboardInterrupt
-                except KeyboardInterrupt:
-                    if ckpt is not None:
-                        _write_checkpoint(ckpt, config, finished, rep)
-                    raise
-                now = time.perf_counter()
-                if ckpt is not None and now - last_save > checkpoint_interval and not rep.done:
-                    _write_checkpoint(ckpt, config, finished, rep)
-                    last_save = now
-            finished.append({k: getattr(rep, k) for k in _SERIES_KEYS} | {
-                "collisions": np.asarray(rep.collisions)})
+    with _StopFlag(ckpt is not None) as stop, ThreadPoolExecutor(threads) as pool:
+        while True:
+            active = [r for r, v in enumerate(slots) if not isinstance(v, dict)][:threads]
+            if not active:
+                break
+            def work(r: int) -> None:
+                if slots[r] is None:  # a new replica (its set-up also runs in the thread)
+                    slots[r] = _Replica(setup, generator(r))
+                slots[r].advance()
+
+            if len(active) == 1:
+                work(active[0])
+            else:
+                list(pool.map(work, active))
+            for r in active:
+                if slots[r].done:
+                    slots[r] = slots[r].series()
+            try:
+                if progress is not None:
+                    done = sum(steps if isinstance(v, dict) else v.k if v else 0 for v in slots)
+                    progress(done / (replicas * steps))
+                if stop.requested:
+                    raise KeyboardInterrupt
+            except KeyboardInterrupt:
+                if ckpt is not None:
+                    _write_checkpoint(ckpt, config, slots)
+                raise
+            now = time.perf_counter()
+            unfinished = any(not isinstance(v, dict) for v in slots)
+            if ckpt is not None and now - last_save > checkpoint_interval and unfinished:
+                _write_checkpoint(ckpt, config, slots)
+                last_save = now
     if ckpt is not None and ckpt.exists():
         ckpt.unlink()  # the run is complete: a checkpoint now exists only for unfinished runs
-    series = {k: np.stack([f[k] for f in finished]) for k in _SERIES_KEYS}
+    series = {k: np.stack([f[k] for f in slots]) for k in _SERIES_KEYS}
     return DsmcResult(
         config=config,
         counts=setup.counts,
-        collisions=int(sum(int(f["collisions"]) for f in finished)),
+        collisions=int(sum(int(f["collisions"]) for f in slots)),
         wall_time_s=time.perf_counter() - start,
         collisions_per_particle=series["cpp"],
         t_over_t0=series["t"],

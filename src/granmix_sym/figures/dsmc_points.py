@@ -2,9 +2,9 @@
 
 ``main(outdir)`` (re)computes what is missing: the stationary points of figs. 2, 3, 4, 6,
 ternary_dilute and ternary_dense and the fig. 1 time series (mixtures and budgets in
-granmix_sym.dsmc.figdata; QUICK takes about ten minutes on two cores, ``full=True`` the review's
+granmix_sym.dsmc.figdata; QUICK takes about three minutes on two cores, ``full=True`` the review's
 N = 1e6 with five replicas). Each point is written as soon as it is done (atomic rewrite of the
-file), so an interrupted run continues where it stopped. Points computed with another budget,
+file), so an interrupted run continues where it stopped. Entries computed with another budget,
 seed or DSMC version are recomputed.
 
 Overlay in a figure module::
@@ -46,8 +46,11 @@ def cache_path(outdir: str | Path) -> Path:
     return Path(outdir) / FILENAME
 
 
-def _stamp(budget: Budget) -> dict:
-    return {"budget": budget.to_dict(), "seed": SEED, "dsmc_version": CHECKPOINT_VERSION}
+def _run(budget: Budget, collisions_per_particle: float) -> dict:
+    """What a cached entry was computed with; entries with another "run" are recomputed."""
+    return {"particles": budget.particles, "replicas": budget.replicas,
+            "collisions_per_particle": collisions_per_particle, "seed": SEED,
+            "dsmc_version": CHECKPOINT_VERSION}
 
 
 def _write(path: Path, data: dict) -> None:
@@ -59,7 +62,8 @@ def _write(path: Path, data: dict) -> None:
 
 def load(outdir: str | Path) -> dict:
     """The cache content ({} when absent): "points" {key: point dict}, "fig1" {label: series}
-    and the "budget", "seed", "dsmc_version" it was computed with."""
+    and "fig1_run"; every point and fig1_run record the "run" (N, replicas, length, seed,
+    DSMC version) they were computed with."""
     path = cache_path(outdir)
     return json.loads(path.read_text()) if path.exists() else {}
 
@@ -77,29 +81,44 @@ def fig1_label(mass_ratio: float, alpha: float) -> str:
     return f"m1/m2={mass_ratio:g} alpha={alpha:g}"
 
 
-def main(outdir: str | Path, full: bool = False, log: TextIO = sys.stderr) -> list[Path]:
-    """Compute the missing DSMC points and fig. 1 series into outdir/dsmc_points.json."""
-    budget = FULL if full else QUICK
+def update_points(outdir: str | Path, budget: Budget, log: TextIO = sys.stderr) -> Path:
+    """Compute the stationary points missing from the cache (or computed with another run)."""
     path = cache_path(outdir)
-    stamp = _stamp(budget)
-    data = load(outdir)
-    if {k: data.get(k) for k in stamp} != stamp:
-        data = dict(stamp, points={}, fig1={})
+    data = {"points": {}, "fig1": {}, "fig1_run": None} | load(outdir)
+    run = _run(budget, budget.collisions_per_particle)
     start = time.perf_counter()
-    todo = [p for p in figure_points() if p.key not in data["points"]]
+    todo = [p for p in figure_points() if data["points"].get(p.key, {}).get("run") != run]
     for n, pt in enumerate(todo, 1):
         values = stationary_point(pt.mixture(), budget, SEED)
-        data["points"][pt.key] = pt.to_dict() | values
+        data["points"][pt.key] = pt.to_dict() | values | {"run": run}
         _write(path, data)
         log.write(f"dsmc point {n}/{len(todo)} {pt.key}: T1/T2 = {values['ratio']:.4f} "
                   f"+- {values['ratio_stderr']:.4f} ({time.perf_counter() - start:.0f} s)\n")
-    if len(data["fig1"]) != len(FIG1_CASES):
+    return path
+
+
+def update_fig1(outdir: str | Path, budget: Budget, log: TextIO = sys.stderr) -> Path:
+    """Compute the fig. 1 series unless cached with the same run."""
+    path = cache_path(outdir)
+    data = {"points": {}, "fig1": {}, "fig1_run": None} | load(outdir)
+    run = _run(budget, budget.fig1_collisions_per_particle)
+    if data["fig1_run"] != run or len(data["fig1"]) != len(FIG1_CASES):
+        start = time.perf_counter()
         series = fig1_series(budget, SEED)
         data["fig1"] = {fig1_label(*case): {k: v.tolist() for k, v in s.items()}
                         for case, s in series.items()}
+        data["fig1_run"] = run
         _write(path, data)
         log.write(f"dsmc fig1 series done ({time.perf_counter() - start:.0f} s)\n")
-    return [path]
+    return path
+
+
+def main(outdir: str | Path, full: bool = False, log: TextIO = sys.stderr) -> list[Path]:
+    """Bring outdir/dsmc_points.json up to date: all stationary points and the fig. 1 series,
+    with the QUICK budget or (full=True) the review's FULL one."""
+    budget = FULL if full else QUICK
+    update_points(outdir, budget, log)
+    return [update_fig1(outdir, budget, log)]
 
 
 if __name__ == "__main__":
