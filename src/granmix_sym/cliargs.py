@@ -64,7 +64,11 @@ def mixture_from_args(args: argparse.Namespace, parser: argparse.ArgumentParser,
     if args.dim < 1:
         parser.error(f"--dim must be an integer >= 1, got {args.dim}")
     if dims is not None and args.dim not in dims:
-        parser.error(f"--dim must be one of {', '.join(map(str, dims))}, got {args.dim}")
+        allowed = " or ".join(map(str, dims))
+        parser.error(f"--dim must be {allowed}, got {args.dim}")
+    if args.dim in PHI_MAX and not (np.isfinite(args.phi) and 0.0 <= args.phi < PHI_MAX[args.dim]):
+        parser.error(f"--phi must lie in [0, {PHI_MAX[args.dim]:.4f}) for --dim {args.dim}, "
+                     f"got {args.phi}")
     options = {"masses": "--masses", "diameters": "--diameters", "fractions": "--fractions",
                "alpha": alpha_option, "phi": "--phi", "d": "--dim"}
     try:

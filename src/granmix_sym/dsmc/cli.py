@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from granmix_sym.chi import PHI_MAX
+from granmix_sym.cliargs import add_mixture_arguments, mixture_from_args
 from granmix_sym.dsmc.simulate import simulate, species_counts
 from granmix_sym.mixture import Mixture
 
@@ -30,14 +30,7 @@ def checkpoint_path(output: str | Path) -> Path:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The options of the dsmc subcommand."""
-    p.add_argument("--masses", type=float, nargs="+", required=True, help="m_i, one per species")
-    p.add_argument("--diameters", type=float, nargs="+", required=True, help="sigma_i")
-    p.add_argument("--fractions", type=float, nargs="+", required=True, help="x_i, sum 1")
-    p.add_argument("--alpha", type=float, help="common coefficient of restitution in [0, 1]")
-    p.add_argument("--alpha-matrix", type=float, nargs="+", metavar="A_IJ",
-                   help="s*s restitution coefficients alpha_ij, row-major (instead of --alpha)")
-    p.add_argument("--phi", type=float, default=0.0, help="solid volume fraction (0: dilute)")
-    p.add_argument("--dim", type=int, default=3, help="dimension d (2 or 3)")
+    add_mixture_arguments(p)
     p.add_argument("--particles", type=int, default=100000, help="particles per replica")
     p.add_argument("--collisions-per-particle", type=float, default=200.0,
                    help="run length in collisions per particle")
@@ -60,32 +53,8 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 def _mixture(args, parser) -> Mixture:
-    s = len(args.masses)
-    if len(args.diameters) != s or len(args.fractions) != s:
-        parser.error(f"--masses, --diameters and --fractions need one value per species "
-                     f"(got {s}, {len(args.diameters)}, {len(args.fractions)})")
-    if (args.alpha is None) == (args.alpha_matrix is None):
-        parser.error("give exactly one of --alpha A or --alpha-matrix (s*s values)")
-    if args.alpha_matrix is not None:
-        if len(args.alpha_matrix) != s * s:
-            parser.error(f"--alpha-matrix needs s*s = {s * s} values, got {len(args.alpha_matrix)}")
-        alpha = np.array(args.alpha_matrix).reshape(s, s)
-        name = "--alpha-matrix"
-    else:
-        alpha = np.array(args.alpha)
-        name = "--alpha"
-    if not np.all(np.isfinite(alpha)) or np.any(alpha < 0) or np.any(alpha > 1):
-        parser.error(f"{name} must lie in [0, 1] (coefficients of restitution), "
-                     f"got {alpha.tolist()}")
-    if args.dim not in (2, 3):
-        parser.error(f"--dim must be 2 or 3, got {args.dim}")
-    if not (math.isfinite(args.phi) and 0.0 <= args.phi < PHI_MAX[args.dim]):
-        parser.error(f"--phi must lie in [0, {PHI_MAX[args.dim]:.4f}) for --dim {args.dim}, "
-                     f"got {args.phi}")
-    try:
-        return Mixture(args.masses, args.diameters, args.fractions, alpha, args.phi, args.dim)
-    except ValueError as exc:
-        parser.error(str(exc))
+    """The Mixture of the options (the DSMC runs d = 2 and 3)."""
+    return mixture_from_args(args, parser, dims=(2, 3))
 
 
 def _check_counts(args, parser, mixture: Mixture) -> None:
