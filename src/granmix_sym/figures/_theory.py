@@ -1,4 +1,4 @@
-"""Shared pieces of the HCS theory figures (hcs_*.py): grids, mixtures, DSMC overlay, output."""
+"""Shared pieces of the figures: grids, mixtures, DSMC overlay, the Agg pyplot and output."""
 
 from __future__ import annotations
 

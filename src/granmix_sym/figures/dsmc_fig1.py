@@ -14,6 +14,7 @@ import numpy as np
 
 from granmix_sym.dsmc.figdata import FIG1_CASES, FULL, QUICK, fig1_mixture
 from granmix_sym.figures import dsmc_points
+from granmix_sym.figures._theory import pyplot, save
 from granmix_sym.hcs import hcs
 
 T_MAX = 20.0  # t/t0 range shown (every run reaches it): the ratios are stationary by 10
@@ -21,10 +22,7 @@ T_MAX = 20.0  # t/t0 range shown (every run reaches it): the ratios are stationa
 
 def main(outdir: str | Path, full: bool = False) -> list[Path]:
     """Write fig1.png into outdir (computing the DSMC series if not cached); returns paths."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     dsmc_points.update_fig1(outdir, FULL if full else QUICK)
     cached = dsmc_points.load(outdir)["fig1"]
@@ -46,8 +44,4 @@ def main(outdir: str | Path, full: bool = False) -> list[Path]:
     ax.legend(fontsize=8, loc="center right")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    path = Path(outdir) / "fig1.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "fig1")]

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import Mixture, diffusion
+from granmix_sym.figures._theory import pyplot, save
 
 ALPHA = np.linspace(0.3, 1.0, 71)
 MASS_RATIOS = (0.5, 4.0)
@@ -28,10 +29,7 @@ def curves(mass_ratio: float, equipartition: bool) -> dict[str, np.ndarray]:
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_diffusion.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     labels = {"D11": r"$D_{11}(\alpha)/D_{11}(1)$", "D12": r"$D_{12}(\alpha)/D_{12}(1)$",
               "DT": r"$D_1^T(\alpha)/D_1^T(1)$"}
@@ -49,8 +47,4 @@ def main(outdir: str | Path) -> list[Path]:
     axes[0].legend(fontsize=8)
     fig.suptitle(r"dilute binary, $d=3$, $\sigma_1=\sigma_2$, $x_1=1/2$")
     fig.tight_layout()
-    path = Path(outdir) / "transport_diffusion.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_diffusion")]

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import Mixture, bulk_viscosity
+from granmix_sym.figures._theory import pyplot, save
 
 MASS_RATIO = np.geomspace(0.1, 10.0, 81)
 
@@ -28,10 +29,7 @@ def curve() -> np.ndarray:
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_jenkins.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(5, 3.8))
     ax.plot(MASS_RATIO, curve(), "k-", label="this theory (Eq. 7.23)")
@@ -46,8 +44,4 @@ def main(outdir: str | Path) -> list[Path]:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    path = Path(outdir) / "transport_jenkins.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_jenkins")]

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import Mixture, bulk_viscosity
+from granmix_sym.figures._theory import pyplot, save
 
 ALPHA = np.linspace(0.3, 1.0, 71)
 MASS_RATIOS = (0.5, 2.0, 5.0)
@@ -25,10 +26,7 @@ def same_material(mass_ratio: float, phi: float = 0.25) -> Mixture:
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_om1.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
     for ax, ratio, tag in zip(axes, MASS_RATIOS, "abc", strict=True):
@@ -42,8 +40,4 @@ def main(outdir: str | Path) -> list[Path]:
     axes[0].legend(fontsize=8)
     fig.suptitle(r"$d=3$, $x_1=1/2$, $\phi=0.25$, $\sigma_1/\sigma_2=(m_1/m_2)^{1/3}$")
     fig.tight_layout()
-    path = Path(outdir) / "transport_om1.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_om1")]

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import Mixture, tracer_diffusion
+from granmix_sym.figures._theory import pyplot, save
 
 ALPHA = np.linspace(0.3, 1.0, 71)
 
@@ -26,10 +27,7 @@ def curve(equipartition: bool) -> np.ndarray:
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_tracer.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(5, 3.8))
     ax.plot(ALPHA, curve(False), "k-", label="HCS temperature ratio")
@@ -40,8 +38,4 @@ def main(outdir: str | Path) -> list[Path]:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    path = Path(outdir) / "transport_tracer.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_tracer")]

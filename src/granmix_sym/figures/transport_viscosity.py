@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import Mixture, shear_viscosity
+from granmix_sym.figures._theory import pyplot, save
 
 ALPHA = np.linspace(0.3, 1.0, 71)
 MASS_RATIOS = (0.5, 4.0)
@@ -26,10 +27,7 @@ def curve(mass_ratio: float, equipartition: bool) -> np.ndarray:
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_viscosity.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(5, 3.8))
     for ratio, color, dash in zip(MASS_RATIOS, ("C0", "C3"), ("--", "-."), strict=True):
@@ -42,8 +40,4 @@ def main(outdir: str | Path) -> list[Path]:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    path = Path(outdir) / "transport_viscosity.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_viscosity")]

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import Mixture, shear_viscosity
+from granmix_sym.figures._theory import pyplot, save
 
 ALPHA = np.linspace(0.3, 1.0, 71)
 SIZE_RATIO = 2.0
@@ -27,10 +28,7 @@ def curve(equipartition: bool) -> np.ndarray:
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_viscosity2d.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(5, 3.8))
     ax.plot(ALPHA, curve(False), "k-", label="HCS temperature ratios")
@@ -42,8 +40,4 @@ def main(outdir: str | Path) -> list[Path]:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    path = Path(outdir) / "transport_viscosity2d.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_viscosity2d")]

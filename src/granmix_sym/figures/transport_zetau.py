@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym import bulk_viscosity
+from granmix_sym.figures._theory import pyplot, save
 from granmix_sym.figures.transport_om1 import ALPHA, same_material
 
 MASS_RATIOS = (0.5, 5.0)
@@ -19,10 +20,7 @@ MASS_RATIOS = (0.5, 5.0)
 
 def main(outdir: str | Path) -> list[Path]:
     """Write transport_zetau.png into outdir; returns the paths written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     for ax, ratio, tag in zip(axes, MASS_RATIOS, "ab", strict=True):
@@ -36,8 +34,4 @@ def main(outdir: str | Path) -> list[Path]:
         ax.legend(fontsize=8)
     fig.suptitle(r"$d=3$, $x_1=1/2$, $\phi=0.25$, $\sigma_1/\sigma_2=(m_1/m_2)^{1/3}$")
     fig.tight_layout()
-    path = Path(outdir) / "transport_zetau.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    return [save(fig, outdir, "transport_zetau")]
