@@ -52,11 +52,6 @@ def register(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def _mixture(args, parser) -> Mixture:
-    """The Mixture of the options (the DSMC runs d = 2 and 3)."""
-    return mixture_from_args(args, parser, dims=(2, 3))
-
-
 def _check_counts(args, parser, mixture: Mixture) -> None:
     if args.particles < 2 * mixture.s:
         parser.error(f"--particles must be >= 2 per species ({2 * mixture.s}), "
@@ -122,7 +117,7 @@ def _summary(res) -> str:
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Run the dsmc subcommand for parsed arguments; returns the exit code."""
-    mixture = _mixture(args, parser)
+    mixture = mixture_from_args(args, parser, dims=(2, 3))  # the DSMC runs d = 2 and 3
     _check_counts(args, parser, mixture)
     ckpt = checkpoint_path(args.output) if args.output else None
     bar = ProgressBar()

@@ -47,11 +47,6 @@ def register(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def _mixture(args, parser) -> Mixture:
-    """The Mixture of the options (transport is derived for d = 2 and 3)."""
-    return mixture_from_args(args, parser, dims=(2, 3))
-
-
 def _quantities(args, parser, mixture: Mixture) -> list[str]:
     wanted = [q.strip() for q in args.quantities.split(",") if q.strip()]
     unknown = [q for q in wanted if q not in QUANTITIES]
@@ -92,7 +87,7 @@ def _table(values: dict[str, object]) -> str:
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Run the transport subcommand for parsed arguments; returns the exit code."""
-    mixture = _mixture(args, parser)
+    mixture = mixture_from_args(args, parser, dims=(2, 3))  # transport is derived for d = 2 and 3
     wanted = _quantities(args, parser, mixture)
     try:
         values = compute(mixture, wanted, args.approximation, args.equipartition)
