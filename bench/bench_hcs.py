@@ -11,8 +11,11 @@ Times are the best of a few repetitions (the machine is shared); ratios come fro
 
 from __future__ import annotations
 
+import importlib
+import os
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -22,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 N_BINARY = 1_000_000
 N_TERNARY = 100_000
 N_FSOLVE = 300
+COMPILED_MIN = 4096
 
 _RSS_SCRIPT = """
 import re
@@ -52,6 +56,15 @@ def _binary(n: int, seed: int = 0):
     x1 = rng.uniform(0.1, 0.9, n)
     return Mixture(masses, [1.0, 1.0], np.stack([x1, 1 - x1], -1),
                    np.broadcast_to(alpha[:, None, None], (n, 2, 2)))
+
+
+def _ternary(n: int, seed: int = 1):
+    from granmix_sym import Mixture
+
+    rng = np.random.default_rng(seed)
+    alpha = rng.uniform(0.05, 1.0, n)
+    return Mixture(10 ** rng.uniform(-1, 1, (n, 3)), [1.0, 1.5, 0.8], rng.dirichlet(np.ones(3), n),
+                   np.broadcast_to(alpha[:, None, None], (n, 3, 3)), 0.1)
 
 
 def _fsolve_loop(mix, count: int) -> np.ndarray:
@@ -85,41 +98,68 @@ def _fsolve_loop(mix, count: int) -> np.ndarray:
     return out
 
 
+def _compile_seconds() -> float:
+    """Wall time of a fresh process solving 4096 binaries with the compiled backend and an
+    empty cache directory (numba compiles the Maxwellian solver), minus the same run with
+    the cache filled."""
+    script = ("import time; t = time.perf_counter(); from bench.bench_hcs import _binary; "
+              "from granmix_sym import hcs; hcs(_binary(4096), 'maxwellian', "
+              "backend='compiled'); print(time.perf_counter() - t)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "GRANMIX_CACHE_DIR": cache}
+        times = [float(subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=env,
+                                      capture_output=True, text=True, check=True).stdout)
+                 for _ in range(2)]
+    return times[0] - times[1]
+
+
 def performance_section() -> list[str]:
-    from granmix_sym import Mixture, hcs
+    from granmix_sym import hcs
 
     binary = _binary(N_BINARY)
-    t_vec, result = _best(lambda: hcs(binary, "maxwellian"), repeat=2)
+    hcs(_binary(COMPILED_MIN), "maxwellian", backend="compiled")  # load the machine code
+    t_vec, result = _best(lambda: hcs(binary, "maxwellian"), repeat=3)
+    t_np, result_np = _best(lambda: hcs(binary, "maxwellian", backend="numpy"), repeat=2)
     t_loop, ratio = _best(lambda: _fsolve_loop(binary, N_FSOLVE), repeat=2)
     agree = np.max(np.abs(ratio / result.temperature_ratio(0, 1)[:N_FSOLVE] - 1))
+    backends = np.max(np.abs(result_np.gamma / result.gamma - 1))
     per_vec, per_loop = t_vec / N_BINARY, t_loop / N_FSOLVE
-    rng = np.random.default_rng(1)
-    alpha = rng.uniform(0.05, 1.0, N_TERNARY)
-    ternary = Mixture(10 ** rng.uniform(-1, 1, (N_TERNARY, 3)), [1.0, 1.5, 0.8],
-                      rng.dirichlet(np.ones(3), N_TERNARY),
-                      np.broadcast_to(alpha[:, None, None], (N_TERNARY, 3, 3)), 0.1)
+    ternary = _ternary(N_TERNARY)
+    hcs(_ternary(COMPILED_MIN), "sonine-3.24", backend="compiled")
     t_ter, ter = _best(lambda: hcs(ternary, "sonine-3.24"), repeat=2)
+    t_ter_np, _ = _best(lambda: hcs(ternary, "sonine-3.24", backend="numpy"), repeat=2)
     rss = subprocess.run([sys.executable, "-c", _RSS_SCRIPT.format(n=N_BINARY)], cwd=ROOT,
                          capture_output=True, text=True, check=True)
     rss_mb = int(rss.stdout.split()[-1]) / 1024
+    threads = importlib.import_module("granmix_sym.hcs.compiled").threads()
     return [
         "## HCS solver: throughput and memory",
         "",
-        "| case | mixtures | time | per mixture | target |",
-        "| --- | ---: | ---: | ---: | --- |",
-        f"| Maxwellian binary, one vectorised call | {N_BINARY:.0e} | {t_vec:.2f} s | "
-        f"{per_vec * 1e6:.2f} us | <= 1 us |",
-        f"| Maxwellian binary, scipy fsolve loop | {N_FSOLVE} | {t_loop:.2f} s | "
-        f"{per_loop * 1e6:.0f} us | |",
-        f"| Sonine Eq. 3.24 ternary (phi = 0.1) | {N_TERNARY:.0e} | {t_ter:.2f} s | "
-        f"{t_ter / N_TERNARY * 1e6:.2f} us | <= 10 us |",
+        f"Wall time, best of 2-3; the compiled backend (the default for batches >= "
+        f"{COMPILED_MIN}) runs {threads} threads, the NumPy one a single thread.",
         "",
-        f"- vectorised / fsolve-loop throughput: **{per_loop / per_vec:.0f}x** (target >= 300x); "
-        f"the two agree to {agree:.1e} relative in T_1/T_2",
+        "| case | backend | mixtures | time | per mixture | target |",
+        "| --- | --- | ---: | ---: | ---: | --- |",
+        f"| Maxwellian binary, one call | compiled | {N_BINARY:.0e} | {t_vec:.2f} s | "
+        f"{per_vec * 1e6:.2f} us | <= 1 us |",
+        f"| Maxwellian binary, one call | numpy | {N_BINARY:.0e} | {t_np:.2f} s | "
+        f"{t_np / N_BINARY * 1e6:.2f} us | |",
+        f"| Maxwellian binary, scipy fsolve loop | | {N_FSOLVE} | {t_loop:.2f} s | "
+        f"{per_loop * 1e6:.0f} us | |",
+        f"| Sonine Eq. 3.24 ternary (phi = 0.1) | compiled | {N_TERNARY:.0e} | {t_ter:.2f} s | "
+        f"{t_ter / N_TERNARY * 1e6:.2f} us | <= 10 us |",
+        f"| Sonine Eq. 3.24 ternary (phi = 0.1) | numpy | {N_TERNARY:.0e} | "
+        f"{t_ter_np:.2f} s | {t_ter_np / N_TERNARY * 1e6:.2f} us | |",
+        "",
+        f"- batched (compiled) / fsolve-loop throughput: **{per_loop / per_vec:.0f}x**, numpy "
+        f"backend {per_loop / (t_np / N_BINARY):.0f}x (target >= 300x); fsolve and the batch "
+        f"agree to {agree:.1e} relative in T_1/T_2, the two backends to {backends:.1e} in gamma",
         f"- converged: binary {result.converged.mean():.1%}, ternary {ter.converged.mean():.1%}; "
         f"Newton iterations (binary) {np.bincount(result.iterations).tolist()}",
         f"- peak RSS of a fresh process solving the 1e6 binary batch: **{rss_mb:.0f} MB** "
         "(target < 1 GB)",
+        f"- first use of the compiled Maxwellian solver (empty cache): {_compile_seconds():.0f} s "
+        "of compilation, once per installation and kernel version (cached on disk)",
     ]
 
 

@@ -106,7 +106,7 @@ def throughput_section() -> list[str]:
         n, n_ref = 1_000_000, 100_000
         mix, g = _mixtures(n, s, rng)
         t0 = time.perf_counter()
-        ci = collision_integrals(mix, g)
+        collision_integrals(mix, g)
         ours = time.perf_counter() - t0
         sub = _mixtures(n_ref, s, np.random.default_rng(0))
         t0 = time.perf_counter()

@@ -304,7 +304,9 @@ def test_module_format(fixture_tree):
 
 def test_math_imported_only_when_used(fixture_tree):
     _, out = fixture_tree
-    assert "import math" not in (out / "plain.py").read_text()
+    for name in ("pair", "mixed", "plain"):
+        text = (out / f"{name}.py").read_text()
+        assert ("import math\n" in text) == ("math." in text.replace("import math\n", ""))
 
 
 def test_generated_module_imports_without_sympy(fixture_tree):
@@ -521,3 +523,32 @@ def test_unknown_only_name_is_refused(fresh_tree):
     derivations, out = fresh_tree
     with pytest.raises(ValueError, match="no derivation named nope"):
         generate(derivations, out, only=["nope"])
+
+
+def test_new_generator_version_regenerates_for_the_recorded_dimensions(fresh_tree):
+    """A manifest of another generator version is stale, but still says which dimensions
+    the tree is specialised to: regenerating must keep them."""
+    derivations, out = fresh_tree
+    generate(derivations, out, specialise=[3])
+    raw = json.loads((out / "MANIFEST.json").read_text())
+    raw["generator_version"] = "0"
+    (out / "MANIFEST.json").write_text(json.dumps(raw))
+    assert read_manifest(out).kernels == {} and read_manifest(out).specialise == (3,)
+    report = generate(derivations, out)
+    assert sorted(report.generated) == ["mixed", "pair", "plain"]
+    assert read_manifest(out).specialise == (3,)
+    assert (out / "pair_d3.py").exists()
+
+
+def test_evaluate_scalar_is_the_kernel_at_one_point(fixture_tree):
+    """evaluate_scalar: plain math on floats, a tuple in OUTPUTS order, equal to evaluate."""
+    for name in ("pair", "mixed", "plain"):
+        module = load_module(fixture_tree[1] / f"{name}.py")
+        args = [2.0 if n == "d" else 0.7 + 0.1 * k for k, n in enumerate(module.INPUTS)]
+        point = module.evaluate_scalar(*args)
+        arrays = module.evaluate(*args)
+        assert isinstance(point, tuple) and len(point) == len(module.OUTPUTS)
+        for out, value in zip(module.OUTPUTS, point, strict=True):
+            assert type(value) is float
+            assert value == pytest.approx(float(arrays[out]), rel=1e-15)
+        assert "np." not in module.evaluate_scalar.__code__.co_names

@@ -14,7 +14,7 @@ import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-GENERATOR_VERSION = "1"
+GENERATOR_VERSION = "2"
 """Bump when the emitted format changes in a way the hashed sources do not show."""
 
 MANIFEST_NAME = "MANIFEST.json"
@@ -115,17 +115,18 @@ def files_intact(out_dir: Path, files: dict[str, str]) -> bool:
 
 
 def read_manifest(out_dir: Path) -> Manifest:
-    """The manifest in ``out_dir``; an empty one when missing, unreadable or of another version
-    (so everything is regenerated)."""
+    """The manifest in ``out_dir``; an empty one when missing or unreadable, and one without
+    kernels when of another generator version (so everything is regenerated, for the
+    dimensions it records)."""
     try:
         raw = json.loads((out_dir / MANIFEST_NAME).read_text(encoding="utf-8"))
+        specialise = tuple(int(d) for d in raw.get("specialise", ()))
         if raw.get("generator_version") != GENERATOR_VERSION:
-            return Manifest()
+            return Manifest(specialise=specialise)
         kernels = {
             name: KernelEntry(**{**entry, **{k: tuple(entry[k]) for k in _TUPLE_FIELDS}})
             for name, entry in raw["kernels"].items()
         }
-        specialise = tuple(int(d) for d in raw.get("specialise", ()))
         return Manifest(kernels=kernels, files=dict(raw["files"]), specialise=specialise)
     except (OSError, ValueError, KeyError, TypeError):
         return Manifest()

@@ -31,7 +31,8 @@ RESERVED_KERNEL_NAMES = frozenset({"granmix"})
 """Kernel names taken by the runner's own files (latex/granmix.tex)."""
 
 _RESERVED_INPUT_NAMES = frozenset(
-    {"np", "math", "shape", "evaluate", "evaluate_generic", "INPUTS", "OUTPUTS", "SPECIALISED"}
+    {"np", "math", "shape", "evaluate", "evaluate_generic", "evaluate_scalar", "INPUTS",
+     "OUTPUTS", "SPECIALISED"}
 )
 
 PACKAGE_INIT = '''"""Generated kernels (do not edit: regenerate with `make`)."""
@@ -180,8 +181,12 @@ def numpy_source(
         {"name": out.name, "doc": out.doc, "code": array_printer.doprint(expr)}
         for out, expr in zip(derivation.outputs, plan.outputs, strict=True)
     ]
-    codes = [code for _, code in scalar_statements + array_statements]
-    codes += [out["code"] for out in outputs]
+    point_statements = [(str(s), scalar_printer.doprint(e)) for s, e in plan.array]
+    # a constant output must still be a float (numba types the tuple as floats only)
+    point_outputs = [scalar_printer.doprint(sp.Float(expr) if expr.is_Number else expr)
+                     for expr in plan.outputs]
+    codes = [code for _, code in scalar_statements + array_statements + point_statements]
+    codes += [out["code"] for out in outputs] + point_outputs
     template = _python_env().get_template("numpy_module.py.j2")
     body = template.render(
         title=derivation.title,
@@ -194,6 +199,8 @@ def numpy_source(
         scalar_statements=scalar_statements,
         array_statements=array_statements,
         outputs=outputs,
+        point_statements=point_statements,
+        point_outputs=point_outputs,
         uses_math=any("math." in code for code in codes),
         specialised=[(d, specialised_name(derivation.name, d)) for d in specialised],
     )

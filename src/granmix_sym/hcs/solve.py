@@ -5,11 +5,20 @@ the safeguarded Newton iteration of newton.py, vectorised over the batch (proces
 that fit the CPU cache). "maxwellian" uses zeta_i^(0) of Eq. 3.18 (a2 = 0); "sonine-3.21" and
 "sonine-3.24" use zeta_i* of Eq. 3.17 with the a2 of the linear systems Eq. 3.21 / Eq. 3.24,
 solved self-consistently (warm-started from the Maxwellian solution).
+
+Backends: "numpy" (newton.py, vectorised over the batch) and "compiled" (compiled.py, the same
+iteration per mixture in machine code, needs numba); "auto" takes the compiled one for batches
+of at least COMPILED_MIN_BATCH mixtures when numba is installed. Both converge to the same
+tolerance and agree to rounding (tests/test_hcs_compiled.py).
 """
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 import math
+from concurrent.futures import ThreadPoolExecutor
+from types import ModuleType
 
 import numpy as np
 
@@ -21,28 +30,43 @@ from granmix_sym.hcs.result import HCSResult
 from granmix_sym.mixture import Mixture
 
 APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
-PAIRS_PER_CHUNK = 16384
-"""Batch elements per chunk times s^2 (about 128 KiB per pair array)."""
+BACKENDS = ("auto", "numpy", "compiled")
+COMPILED_MIN_BATCH = 4096
+"""Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
+costs more than it saves)."""
+PAIRS_PER_CHUNK = 65536
+"""Batch elements per chunk times s^2 (about 512 KiB per pair array: the NumPy operations stay
+in the CPU caches; 2^16 was the fastest of 2^12..2^18 for binaries on this machine)."""
+COMPILED_AVAILABLE = importlib.util.find_spec("numba") is not None
+"""Whether numba is installed (hcs.compiled imports it, ~0.4 s, only when first used)."""
 MAX_ITERATIONS = 60
 WARM_START_TOL = 1e-3
 """Log-temperature step below which the Maxwellian warm start of a Sonine solve stops."""
 
 
-def hcs(mixture: Mixture, approximation: str = "sonine-3.24") -> HCSResult:
+def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
+        backend: str = "auto") -> HCSResult:
     """Temperature ratios, Sonine coefficients and cooling rate of the HCS (Eqs. 3.11-3.24).
 
     mixture: a :class:`~granmix_sym.Mixture`, possibly with batch dimensions (...), solved in
     one vectorised call. approximation: "maxwellian" (a2 = 0, zeta_i^(0) of Eq. 3.18),
     "sonine-3.21" or "sonine-3.24" (a2 from Eq. 3.21 or Eq. 3.24 fed back into zeta_i* of
-    Eq. 3.17). Returns an :class:`~granmix_sym.hcs.result.HCSResult`; every element has
-    converged to a relative residual <= 1e-13 or is flagged converged=False with a reason.
+    Eq. 3.17). backend: "auto", "numpy" or "compiled" (module docstring). Returns an
+    :class:`~granmix_sym.hcs.result.HCSResult`; every element has converged to a relative
+    residual <= 1e-13 or is flagged converged=False with a reason.
     """
     if not isinstance(mixture, Mixture):
         raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
     if not isinstance(approximation, str) or approximation not in APPROXIMATIONS:
         raise ValueError(f"approximation must be one of {APPROXIMATIONS}, got {approximation!r}")
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "compiled" and not COMPILED_AVAILABLE:
+        raise ValueError("backend 'compiled' needs numba: pip install granmix_sym[fast]")
     batch, s = mixture.batch_shape, mixture.s
     n = math.prod(batch)
+    use_compiled = backend == "compiled" or (
+        backend == "auto" and COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH)
     flat = (
         mixture.masses.reshape(n, s),
         mixture.diameters.reshape(n, s),
@@ -55,16 +79,36 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24") -> HCSResult:
                "status": np.empty(n, np.int8), "iterations": np.empty(n, np.int32),
                "divergent": np.empty(n, bool)}
     chunk = max(1, PAIRS_PER_CHUNK // (s * s))
-    for start in range(0, n, chunk):
+
+    def solve_rows(start: int) -> None:
         rows = slice(start, start + chunk)
         problem = build(*(a[rows] for a in flat), mixture.d)
-        for name, value in _solve_chunk(problem, approximation).items():
+        for name, value in _solve_chunk(problem, approximation, use_compiled).items():
             fields[name][rows] = value.T
+
+    starts = range(0, n, chunk)
+    workers = _compiled().threads() if use_compiled else 1
+    if workers > 1 and len(starts) > 1:
+        # the compiled loop releases the GIL: chunks in parallel (disjoint rows of fields)
+        with ThreadPoolExecutor(min(workers, len(starts))) as pool:
+            list(pool.map(solve_rows, starts))
+    else:
+        for start in starts:
+            solve_rows(start)
     shaped = {k: v.reshape(batch + v.shape[1:]) for k, v in fields.items()}
     return HCSResult(mixture=mixture, approximation=approximation, **shaped)
 
 
-def _solve_chunk(problem: Problem, approximation: str) -> dict[str, np.ndarray]:
+def _compiled() -> ModuleType:
+    """granmix_sym.hcs.compiled, imported on first use (it imports numba)."""
+    return importlib.import_module("granmix_sym.hcs.compiled")
+
+
+def _solve_chunk(problem: Problem, approximation: str,
+                 use_compiled: bool) -> dict[str, np.ndarray]:
+    if use_compiled:
+        return _finish(problem, _compiled().solve(problem, approximation, MAX_ITERATIONS,
+                                               WARM_START_TOL))
     maxwellian = MaxwellianRates(problem)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == "maxwellian":
@@ -75,6 +119,11 @@ def _solve_chunk(problem: Problem, approximation: str) -> dict[str, np.ndarray]:
         start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
         rates = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian)
         out = newton.solve(rates, start, MAX_ITERATIONS)
+    return _finish(problem, out)
+
+
+def _finish(problem: Problem, out: newton.Outcome) -> dict[str, np.ndarray]:
+    """Normalised temperatures, cooling rate, residual and status from a Newton outcome."""
     with np.errstate(all="ignore"):
         # normalise: gamma = gamma~ / sum_k x_k gamma~_k (Eq. 2.9); zeta* scales as T^(1/2)
         log_norm = np.log1p(np.sum(problem.x * np.expm1(out.y), axis=0) + problem.excess)

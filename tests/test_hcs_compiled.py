@@ -1,0 +1,161 @@
+"""The compiled HCS backend (granmix_sym.hcs.compiled) against the NumPy one.
+
+Same algorithm, different machine code: on the whole stress grid of tests/hcs_reference.py
+(which test_hcs_stress.py checks against 50 digits for the NumPy backend) and on random
+batches, both backends must flag the same elements and agree to rounding. Also: every
+generated kernel's evaluate_scalar (what the backend compiles) equals its evaluate.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import granmix_sym.generated as generated
+import hcs_reference as ref
+import numpy as np
+import pytest
+
+from granmix_sym import Mixture, hcs
+from granmix_sym.hcs.solve import APPROXIMATIONS
+
+pytest.importorskip("numba")
+compiled = importlib.import_module("granmix_sym.hcs.compiled")
+
+GAMMA_RTOL = 1e-13
+A2_ATOL = 1e-13
+
+
+def _both(mixture: Mixture, approximation: str):
+    return (hcs(mixture, approximation, backend="numpy"),
+            hcs(mixture, approximation, backend="compiled"))
+
+
+A2_ILL_POSED = 10.0
+"""|a2| beyond which a first-Sonine solution is meaningless and ill-conditioned (Eq. 3.21 for
+a heavy, dilute, very inelastic species): there the two backends may end differently."""
+
+
+def _assert_agree(a, b) -> None:
+    """Same converged flags and, where converged, the same solution to rounding.
+
+    Where an element has no solution (Eq. 3.21 deep in the divergent region) the wandering
+    iterates depend on rounding and may leave for another of the non-converged reasons; where
+    one backend finds a solution with |a2| > A2_ILL_POSED, the other may fail to (measured:
+    2 of 60000 random Eq. 3.21 mixtures with s = 2..4, both with |a2| > 50).
+    """
+    differ = a.converged != b.converged
+    found = np.where(a.converged[..., None], a.a2, b.a2)
+    assert np.all(np.max(np.abs(found[differ]), axis=-1) > A2_ILL_POSED)
+    ok = a.converged & b.converged
+    np.testing.assert_array_equal(a.status[ok], b.status[ok])
+    np.testing.assert_allclose(b.gamma[ok], a.gamma[ok], rtol=GAMMA_RTOL, atol=0)
+    np.testing.assert_allclose(b.zeta[ok], a.zeta[ok], rtol=GAMMA_RTOL, atol=0)
+    scale = np.max(np.abs(a.a2[ok]), axis=-1, keepdims=True, initial=1e-300)
+    assert np.all(np.abs(b.a2[ok] - a.a2[ok]) <= A2_ATOL * np.maximum(scale, 1.0))
+    assert np.all(b.residual[ok] <= 1e-13)
+    np.testing.assert_array_equal(a.divergent, b.divergent)
+
+
+def _grid_mixture(cases: list[ref.Case]) -> Mixture:
+    s, d = len(cases[0].masses), cases[0].d
+    alpha = np.array([np.full((s, s), c.alpha) for c in cases])
+    return Mixture([c.masses for c in cases], [c.diameters for c in cases],
+                   [c.fractions for c in cases], alpha, [c.phi for c in cases], d)
+
+
+GRID = {
+    "binary d=3": ref.binary_cases(3),
+    "binary d=2": ref.binary_cases(2),
+    "binary d=4": ref.binary_cases(4),
+    "binary d=5": ref.binary_cases(5),
+    "s=3": ref.multicomponent_cases(3, 15),
+    "s=5": ref.multicomponent_cases(5, 6),
+    "s=10": ref.multicomponent_cases(10, 2),
+    "s=4 d=2": ref.multicomponent_cases(4, 6, d=2),
+}
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+@pytest.mark.parametrize("group", GRID)
+def test_stress_grid_same_as_numpy_backend(group, approximation):
+    _assert_agree(*_both(_grid_mixture(GRID[group]), approximation))
+
+
+def _random(n: int, s: int, d: int, seed: int, phi: float = 0.1) -> Mixture:
+    rng = np.random.default_rng(seed)
+    alpha = rng.uniform(0.05, 1.0, (n, s, s))
+    alpha = 0.5 * (alpha + np.swapaxes(alpha, -1, -2))
+    return Mixture(10 ** rng.uniform(-1, 1, (n, s)), 10 ** rng.uniform(-0.3, 0.3, (n, s)),
+                   rng.dirichlet(np.ones(s), n), alpha, phi, d)
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+@pytest.mark.parametrize(("s", "d"), [(1, 3), (2, 3), (3, 3), (4, 3), (3, 2), (2, 6)])
+def test_random_batches_same_as_numpy_backend(s, d, approximation):
+    _assert_agree(*_both(_random(600, s, d, seed=s + 10 * d, phi=0.1 if d < 4 else 0.0),
+                         approximation))
+
+
+def test_tracer_and_elastic_elements():
+    """x_1 = 0 exactly (its own balance), alpha = 1 equipartition, one species."""
+    mix = Mixture([[5.0, 1.0], [2.0, 1.0]], [1.0, 2.0], [[0.0, 1.0], [0.5, 0.5]],
+                  np.array([0.7, 1.0])[:, None, None] * np.ones((2, 2)), 0.2)
+    for approximation in APPROXIMATIONS:
+        a, b = _both(mix, approximation)
+        _assert_agree(a, b)
+        assert b.gamma[1].tolist() == [1.0, 1.0]
+    one = Mixture([[2.0], [3.0]], [1.0], [[1.0], [1.0]], [[[0.8]], [[0.5]]], 0.1)
+    _assert_agree(*_both(one, "sonine-3.24"))
+
+
+def test_threads_split_the_batch_without_changing_results(monkeypatch):
+    mix = _random(9000, 3, 3, seed=7)
+    monkeypatch.setenv("GRANMIX_THREADS", "1")
+    one = hcs(mix, "sonine-3.24", backend="compiled")
+    monkeypatch.setenv("GRANMIX_THREADS", "3")
+    three = hcs(mix, "sonine-3.24", backend="compiled")
+    np.testing.assert_array_equal(one.gamma, three.gamma)
+    np.testing.assert_array_equal(one.a2, three.a2)
+
+
+def test_auto_backend_threshold(monkeypatch):
+    calls = []
+    original = compiled.solve
+    monkeypatch.setattr(compiled, "solve", lambda *a: calls.append(a[0].n) or original(*a))
+    hcs(_random(10, 2, 3, seed=1), "maxwellian")
+    assert calls == []
+    hcs(_random(5000, 2, 3, seed=1), "maxwellian")
+    assert calls == [5000]
+
+
+@pytest.mark.parametrize("value", ["0", "two", "-1"])
+def test_bad_thread_count(monkeypatch, value):
+    monkeypatch.setenv("GRANMIX_THREADS", value)
+    with pytest.raises(ValueError, match="GRANMIX_THREADS"):
+        hcs(_random(10, 2, 3, seed=1), "maxwellian", backend="compiled")
+
+
+def test_bad_backend():
+    with pytest.raises(ValueError, match="backend must be one of"):
+        hcs(_random(3, 2, 3, seed=1), "maxwellian", backend="fortran")
+
+
+def _kernel_modules():
+    names = list(generated.KERNELS)
+    names += [f"{n}_d{d}" for n in generated.KERNELS for d in (2, 3)
+              if importlib.util.find_spec(f"granmix_sym.generated.{n}_d{d}")]
+    return [importlib.import_module(f"granmix_sym.generated.{n}") for n in names]
+
+
+@pytest.mark.parametrize("module", _kernel_modules(), ids=lambda m: m.__name__.rsplit(".")[-1])
+def test_evaluate_scalar_equals_evaluate(module):
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        args = [3.0 if name == "d" else float(rng.uniform(0.2, 2.0)) for name in module.INPUTS]
+        generic = getattr(module, "evaluate_generic", module.evaluate)
+        arrays = generic(*args)
+        point = module.evaluate_scalar(*args)
+        assert len(point) == len(module.OUTPUTS)
+        for name, value in zip(module.OUTPUTS, point, strict=True):
+            assert isinstance(value, float)
+            np.testing.assert_allclose(value, float(arrays[name]), rtol=1e-14, atol=1e-300)
