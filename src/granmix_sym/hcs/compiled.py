@@ -102,8 +102,9 @@ def solve(problem: Problem, approximation: str, max_iterations: int,
     y = np.empty((n, s))
     state = np.empty((n, 4 * s + 1 + s * s))
     status, iterations = np.empty(n, np.int8), np.empty(n, np.int32)
+    residual = np.empty(n)
     args = (float(problem.d), s, data, max_iterations, warm_start_tol, y, state, status,
-            iterations)
+            iterations, residual)
     solver = _SOLVERS[variant]
     workers = min(workers, max(1, n // 2048))
     if workers == 1:
@@ -120,7 +121,7 @@ def solve(problem: Problem, approximation: str, max_iterations: int,
         state=State(zeta=cols[:s].copy(), jac=cols[4 * s + 1:].reshape(s, s, n).copy(),
                     terms=cols[s:2 * s].copy(), weight=cols[2 * s:3 * s].copy(),
                     a2=cols[3 * s:4 * s].copy(), a2_residual=cols[4 * s].copy()),
-        status=status, iterations=iterations)
+        status=status, iterations=iterations, residual=residual)
 
 
 if AVAILABLE:
@@ -456,11 +457,12 @@ if AVAILABLE:
 
         @_inline
         def _solve_range(lo, hi, variant, d, s, data, max_iterations, warm_start_tol, y_out,
-                         state_out, status_out, iterations_out):
+                         state_out, status_out, iterations_out, residual_out):
             """Solve mixtures lo..hi-1 (rows of data); y_out (n, s), state_out (n, L) in the
-            layout of a state buffer, status and iterations (n). Inlined into one compiled
-            function per variant (_SOLVERS), so that variant is a constant there and the
-            Maxwellian solver carries no Sonine code."""
+            layout of a state buffer, status, iterations and relative residual (n).
+
+            Inlined into one compiled function per variant (_SOLVERS), so that variant is a
+            constant there and the Maxwellian solver carries no Sonine code."""
             npair = s * (s - 1)
             kz = np.empty((max(npair, 1), 3))
             ks = np.empty((max(npair, 1), 15))
@@ -488,27 +490,28 @@ if AVAILABLE:
                                                   red, step, trial_y)
                 status_out[e] = status
                 iterations_out[e] = iterations
+                residual_out[e] = _relative_residual(s, data, e, y, st, cur)
                 for i in range(s):
                     y_out[e, i] = y[i]
                 for k in range(state_out.shape[1]):
                     state_out[e, k] = st[cur, k]
         @_jit
         def _solve_maxwellian(lo, hi, d, s, data, max_iterations, warm_start_tol, y_out,
-                              state_out, status_out, iterations_out):
+                              state_out, status_out, iterations_out, residual_out):
             _solve_range(lo, hi, 0, d, s, data, max_iterations, warm_start_tol, y_out,
-                         state_out, status_out, iterations_out)
+                         state_out, status_out, iterations_out, residual_out)
 
         @_jit
         def _solve_sonine_3_21(lo, hi, d, s, data, max_iterations, warm_start_tol, y_out,
-                               state_out, status_out, iterations_out):
+                               state_out, status_out, iterations_out, residual_out):
             _solve_range(lo, hi, 1, d, s, data, max_iterations, warm_start_tol, y_out,
-                         state_out, status_out, iterations_out)
+                         state_out, status_out, iterations_out, residual_out)
 
         @_jit
         def _solve_sonine_3_24(lo, hi, d, s, data, max_iterations, warm_start_tol, y_out,
-                               state_out, status_out, iterations_out):
+                               state_out, status_out, iterations_out, residual_out):
             _solve_range(lo, hi, 2, d, s, data, max_iterations, warm_start_tol, y_out,
-                         state_out, status_out, iterations_out)
+                         state_out, status_out, iterations_out, residual_out)
 
         _SOLVERS = (_solve_maxwellian, _solve_sonine_3_21, _solve_sonine_3_24)
     finally:

@@ -50,12 +50,14 @@ class Status(IntEnum):
 
 @dataclass
 class Outcome:
-    """Per mixture: final y (s, n), its state, status (n,), Newton iterations used (n,)."""
+    """Per mixture: final y (s, n), its state, status (n,), Newton iterations used (n,), and
+    the relative_residual at y when the solver computed it already (else None)."""
 
     y: np.ndarray
     state: State
     status: np.ndarray
     iterations: np.ndarray
+    residual: np.ndarray | None = None
 
 
 def relative_residual(state: State, y: np.ndarray, x: np.ndarray) -> np.ndarray:

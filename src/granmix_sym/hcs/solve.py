@@ -131,7 +131,8 @@ def _finish(problem: Problem, out: newton.Outcome) -> dict[str, np.ndarray]:
         gamma = np.exp(log_gamma)
         zeta = np.sum(problem.x * gamma * out.state.zeta, axis=0) * np.exp(-0.5 * log_norm)
         theta = problem.mass / gamma
-        residual = newton.relative_residual(out.state, out.y, problem.x)
+        residual = (newton.relative_residual(out.state, out.y, problem.x)
+                    if out.residual is None else out.residual)
     finite = (np.all(np.isfinite(log_gamma) & np.isfinite(gamma) & np.isfinite(out.state.a2),
                      axis=0) & np.isfinite(zeta) & np.isfinite(residual))
     status = np.where(finite, out.status, newton.Status.NON_FINITE)
