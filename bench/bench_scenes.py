@@ -47,16 +47,19 @@ EVERY_DENSE = [
               "zeta_U", "zeta10", "zeta11", "p_star")
 ] + ["eta[equipartition]", "chi"]
 _RUN = """
-import json, resource, sys, time
+import json, re, sys, time
 from granmix_sym.scenes import parse, run
 scene = parse(sys.stdin.read())
 start = time.perf_counter()
 result = run(scene)
 seconds = time.perf_counter() - start
-print(json.dumps({"seconds": seconds, "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+rss = int(re.search(r"VmHWM:\\s+(\\d+) kB", open("/proc/self/status").read()).group(1))
+print(json.dumps({"seconds": seconds, "rss": rss,
                   "node_peak": max(e.peak_bytes for e in result.trace),
                   "nodes": len(result.trace)}))
 """
+"""Peak RSS from VmHWM: getrusage's ru_maxrss is inherited across fork + exec, so a child
+of the (large) bench process would report the parent's peak."""
 
 
 def _best(fn, *args, repeat: int = 5) -> float:

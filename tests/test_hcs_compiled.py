@@ -159,3 +159,18 @@ def test_evaluate_scalar_equals_evaluate(module):
         for name, value in zip(module.OUTPUTS, point, strict=True):
             assert isinstance(value, float)
             np.testing.assert_allclose(value, float(arrays[name]), rtol=1e-14, atol=1e-300)
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+def test_compiled_batch_equals_element_by_element_bit_for_bit(approximation):
+    """The compiled backend solves each mixture on its own: a batch gives exactly the
+    numbers of one call per mixture (the two backends together agree to ~1e-14)."""
+    mix = _random(40, 3, 3, seed=5)
+    batch = hcs(mix, approximation, backend="compiled")
+    for k in range(40):
+        one = Mixture(mix.masses[k], mix.diameters[k], mix.fractions[k], mix.alpha[k],
+                      mix.phi[k], mix.d)
+        single = hcs(one, approximation, backend="compiled")
+        assert single.gamma.tolist() == batch.gamma[k].tolist()
+        assert single.a2.tolist() == batch.a2[k].tolist()
+        assert float(single.zeta) == float(batch.zeta[k])
