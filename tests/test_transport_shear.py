@@ -108,3 +108,25 @@ def test_equipartition_uses_gamma_one_and_the_mixture_cooling_rate():
     elastic = Mixture([4.0, 1.0], [1.0, 1.0], [0.5, 0.5], 1.0, phi=0.1, d=3)
     assert shear_viscosity(elastic, equipartition=True).eta == pytest.approx(
         shear_viscosity(elastic).eta, rel=1e-13)
+
+
+def test_dilute_mixture_skips_the_collisional_transfer_kernels(monkeypatch):
+    """phi = 0: no collisional transfer, so its kernels are not evaluated; the result is the
+    phi -> 0 limit of the dense one."""
+    from granmix_sym.transport import _common
+
+    evaluated = []
+    original = _common.evaluate
+
+    def recording(module, *args):
+        evaluated.append(module.__name__)
+        return original(module, *args)
+
+    monkeypatch.setattr(_common, "evaluate", recording)
+    mix = dict(masses=[3.0, 1.0], diameters=[1.0, 1.4], fractions=[0.3, 0.7], alpha=0.8)
+    dilute = shear_viscosity(Mixture(**mix))
+    assert not any(name.endswith(("transfer", "gradient_source")) for name in evaluated)
+    assert float(dilute.eta_collisional) == 0.0
+    near = shear_viscosity(Mixture(**mix, phi=1e-10))
+    assert float(dilute.eta) == pytest.approx(float(near.eta), rel=1e-8)
+    np.testing.assert_allclose(dilute.eta_species, near.eta_species, rtol=1e-8)

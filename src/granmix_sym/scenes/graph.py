@@ -24,7 +24,7 @@ import numpy as np
 from granmix_sym.hcs import hcs
 from granmix_sym.integrals import collision_integrals
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context
+from granmix_sym.transport import Context
 from granmix_sym.transport.bulk import bulk_from_state
 from granmix_sym.transport.diffusion import diffusion, diffusion_from_state, tracer_diffusion
 from granmix_sym.transport.sensitivity import State

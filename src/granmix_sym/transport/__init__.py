@@ -2,16 +2,19 @@
 
 diffusion / tracer_diffusion (dilute D_ij*, D_i^T*), bulk_viscosity (varpi_i*, eta_b*,
 zeta_U), shear_viscosity (eta*), transport_coefficients (all, one HCS solve).
+Context is the pair context (kernel arguments, weights, kernel cache) at given temperature
+ratios that the *_from_state functions of the modules share (the scene graph builds on them).
 Conventions and reduced units: docs/transport.md.
 """
 
+from granmix_sym.transport._common import Context
 from granmix_sym.transport.bulk import BulkViscosity, bulk_viscosity
 from granmix_sym.transport.coefficients import TransportCoefficients, transport_coefficients
 from granmix_sym.transport.diffusion import Diffusion, diffusion, tracer_diffusion
 from granmix_sym.transport.shear import ShearViscosity, shear_viscosity
 
 __all__ = [
-    "BulkViscosity", "Diffusion", "ShearViscosity", "TransportCoefficients",
+    "BulkViscosity", "Context", "Diffusion", "ShearViscosity", "TransportCoefficients",
     "bulk_viscosity", "diffusion", "shear_viscosity", "tracer_diffusion",
     "transport_coefficients",
 ]

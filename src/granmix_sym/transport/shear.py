@@ -69,15 +69,20 @@ def shear_from_state(ctx: Context, state: State) -> ShearViscosity:
     x, gamma, zeta, d, s = ctx.x, state.gamma, state.zeta, ctx.d, ctx.s
     t = ctx.kernel(_tau)
     n = ctx.density
+    dense = not ctx.mixture.dilute
     tau = diag(rowsum(ctx.w * t["tau_self"])) + x[..., :, None] * ctx.c * t["tau_partner"]
-    source = ctx.kernel(_source)["etak_pair"]
-    rhs = x * gamma * (1.0 - n[..., None] * rowsum(x[..., None, :] * ctx.c_d * source))
+    rhs = x * gamma
+    if dense:  # dilute: n = 0, no collisional transfer (the kernels are not evaluated)
+        source = ctx.kernel(_source)["etak_pair"]
+        rhs = rhs * (1.0 - n[..., None] * rowsum(x[..., None, :] * ctx.c_d * source))
     eta_i = solve(tau - 0.5 * zeta[..., None, None] * np.eye(s), rhs)
-    tr = ctx.kernel(_transfer)
-    transfer = n * total(ctx.c_d * (x[..., None, :] * tr["etac_self"] * eta_i[..., :, None]
-                                    + x[..., :, None] * tr["etac_partner"] * eta_i[..., None, :]))
     eta_k = rowsum(eta_i)
-    eta_c = d / (d + 2.0) * eta_b_prime(ctx) + transfer
+    eta_c = np.zeros_like(eta_k)
+    if dense:
+        tr = ctx.kernel(_transfer)
+        eta_c = d / (d + 2.0) * eta_b_prime(ctx) + n * total(
+            ctx.c_d * (x[..., None, :] * tr["etac_self"] * eta_i[..., :, None]
+                       + x[..., :, None] * tr["etac_partner"] * eta_i[..., None, :]))
     return ShearViscosity(eta=eta_k + eta_c, eta_kinetic=eta_k, eta_collisional=eta_c,
                           eta_species=eta_i, gamma=gamma, zeta=zeta,
                           converged=state.converged)
