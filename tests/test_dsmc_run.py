@@ -3,6 +3,7 @@
 import json
 import math
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -83,9 +84,24 @@ def test_result_round_trips_through_npz(tmp_path):
 
 def _cli(*args, **kwargs):
     env = os.environ | {"PYTHONUNBUFFERED": "1"}
-    return subprocess.Popen([sys.executable, "-m", "granmix_sym.dsmc.cli", *args],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                            **kwargs)
+    kwargs = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, **kwargs}
+    return subprocess.Popen([sys.executable, "-m", "granmix_sym.dsmc.cli", *args], text=True,
+                            env=env, **kwargs)
+
+
+def _wait_for_progress(proc, timeout: float) -> str:
+    """stderr of proc up to its first progress-bar percentage; fails (never hangs) when the
+    process ends first or nothing comes within ``timeout`` seconds."""
+    seen, deadline = "", time.time() + timeout
+    fd = proc.stderr.fileno()
+    while "%" not in seen:
+        left = deadline - time.time()
+        assert left > 0, f"no progress bar within {timeout} s: {seen!r}"
+        if select.select([fd], [], [], left)[0]:
+            chunk = os.read(fd, 4096).decode()
+            assert chunk, f"the run ended before its progress bar appeared: {seen!r}"
+            seen += chunk
+    return seen
 
 
 BASE = ["--masses", "2", "1", "--diameters", "1", "1.2", "--fractions", "0.4", "0.6",
@@ -109,20 +125,22 @@ def test_cli_json_output_and_atomic_result_file(tmp_path, capsys):
 
 
 def test_cli_killed_run_resumes_to_the_same_numbers(tmp_path):
-    # a run of a few seconds with either backend (the CLI picks numba when it is installed):
-    # Ctrl-C (SIGINT) after the progress bar has appeared, then --resume
-    n, cpp = ("40000", "250") if accel.AVAILABLE else ("4000", "60")
+    # a run of several seconds with either backend (the CLI picks numba when it is
+    # installed; ~1.8 s per 250 collisions per particle here): Ctrl-C (SIGINT) once the progress
+    # bar has appeared (after 1 s), then --resume. stdout goes to a file: the JSON of a run
+    # that ended anyway must not block on a full pipe while stderr is read.
+    n, cpp = ("40000", "500") if accel.AVAILABLE else ("4000", "120")
     args = [*BASE, "--particles", n, "--collisions-per-particle", cpp, "--replicas", "2",
             "--seed", "5", "--json"]
     ref = simulate(MIX, int(n), float(cpp), 2, 5).to_dict()
     out = tmp_path / "run.npz"
-    proc = _cli(*args, "--output", str(out))
-    seen = ""
-    deadline = time.time() + 120
-    while "%" not in seen and time.time() < deadline:  # the progress bar appears after 1 s
-        seen += proc.stderr.read(1)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    with open(tmp_path / "stdout.txt", "w") as stdout:
+        proc = _cli(*args, "--output", str(out), stdout=stdout)
+        try:
+            _wait_for_progress(proc, timeout=120)
+        finally:
+            proc.send_signal(signal.SIGINT)
+            _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert checkpoint_path(out).exists() and not out.exists()
     resumed = _cli(*args, "--output", str(out), "--resume")
