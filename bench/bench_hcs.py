@@ -11,7 +11,6 @@ Times are the best of a few repetitions (the machine is shared); ratios come fro
 
 from __future__ import annotations
 
-import importlib
 import os
 import subprocess
 import sys
@@ -114,7 +113,7 @@ def _compile_seconds() -> float:
 
 
 def performance_section() -> list[str]:
-    from granmix_sym import hcs
+    from granmix_sym import hcs, parallel
 
     binary = _binary(N_BINARY)
     hcs(_binary(COMPILED_MIN), "maxwellian", backend="compiled")  # load the machine code
@@ -131,7 +130,7 @@ def performance_section() -> list[str]:
     rss = subprocess.run([sys.executable, "-c", _RSS_SCRIPT.format(n=N_BINARY)], cwd=ROOT,
                          capture_output=True, text=True, check=True)
     rss_mb = int(rss.stdout.split()[-1]) / 1024
-    threads = importlib.import_module("granmix_sym.hcs.compiled").threads()
+    threads = parallel.threads()
     return [
         "## HCS solver: throughput and memory",
         "",

@@ -17,6 +17,7 @@ import numpy as np
 
 from granmix_sym import Mixture
 from granmix_sym.hcs import hcs
+from granmix_sym.parallel import threads
 from granmix_sym.transport import diffusion, transport_coefficients
 
 N = 100_000
@@ -34,12 +35,12 @@ def _mixtures(s: int, n: int, phi: bool, seed: int) -> Mixture:
                    phi=rng.uniform(0.05, 0.4, n) if phi else 0.0, d=3)
 
 
-def _best(f, repeat: int = 3) -> float:
+def _best(f, repeat: int = 3, clock=time.process_time) -> float:
     best = np.inf
     for _ in range(repeat):
-        t0 = time.process_time()
+        t0 = clock()
         f()
-        best = min(best, time.process_time() - t0)
+        best = min(best, clock() - t0)
     return best
 
 
@@ -53,12 +54,14 @@ def _rows(s: int) -> list[str]:
     dilute = _mixtures(s, N, False, seed=s)
     t_hcs = _best(lambda: hcs(dense, approximation="maxwellian")) / N
     t_all = _best(lambda: transport_coefficients(dense)) / N
+    wall = _best(lambda: transport_coefficients(dense), clock=time.perf_counter) / N
     t_diff = _best(lambda: diffusion(dilute)) / N
     singles = [_one(dense, k) for k in range(N_LOOP)]
     t_loop = _best(lambda: [transport_coefficients(m) for m in singles], repeat=1) / N_LOOP
     result = transport_coefficients(dense)
     finite = np.all(np.isfinite(result.shear.eta)) and np.all(np.isfinite(result.bulk.varpi))
-    return [f"| {s} | {1e6 * t_hcs:.2f} | {1e6 * t_all:.2f} | {1e6 * t_diff:.2f} | "
+    return [f"| {s} | {1e6 * t_hcs:.2f} | {1e6 * t_all:.2f} | {1e6 * wall:.2f} | "
+            f"{1e6 * t_diff:.2f} | "
             f"{1e6 * t_loop:.0f} | {t_loop / t_all:.0f}x | {'yes' if finite else 'NO'} |"]
 
 
@@ -68,16 +71,19 @@ def main() -> str:
         "## Transport coefficients (issue 5)",
         "",
         f"{N} random dense mixtures (d = 3, phi in [0.05, 0.4], alpha_ij in [0.5, 1]) per row, "
-        "Maxwellian HCS; CPU time per mixture in microseconds.",
+        "Maxwellian HCS; time per mixture in microseconds (CPU time unless said).",
         "",
-        "| s | HCS only | HCS + eta, eta_b, varpi, zeta_U (batched) | diffusion D, D^T, "
-        "HCS included (dilute, batched) | same, one mixture per call | batch speed-up | "
-        "all finite |",
-        "| ---: | ---: | ---: | ---: | ---: | ---: | :---: |",
+        "| s | HCS only | HCS + eta, eta_b, varpi, zeta_U (batched) | same, wall time "
+        f"({threads()} threads) | diffusion D, D^T, HCS included (dilute, batched) | "
+        "one mixture per call (eta, eta_b, ...) | batch speed-up | all finite |",
+        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | :---: |",
     ]
     for s in (2, 3):
         lines += _rows(s)
-    lines += ["", "Target: <= 5 us per binary mixture for the full set (HCS included)."]
+    lines += ["", "Target: <= 5 us per binary mixture for the full set (HCS included). The "
+              "batched calls run their chunks of 16384 mixtures in parallel threads; CPU time "
+              "counts every thread (the cost on one core), wall time is the throughput of this "
+              "machine."]
     return "\n".join(lines) + "\n"
 
 

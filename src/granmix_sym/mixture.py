@@ -120,6 +120,20 @@ class Mixture:
         object.__setattr__(self, "phi", np.broadcast_to(p, batch))
         object.__setattr__(self, "d", d)
 
+    def rows(self, start: int, stop: int) -> Mixture:
+        """Elements start..stop-1 of the flattened batch, as a mixture of batch shape
+        (stop - start,) (views of this one's arrays; already validated)."""
+        n, s = math.prod(self.batch_shape), self.s
+        part = object.__new__(Mixture)
+        for name, value in (("masses", self.masses.reshape(n, s)),
+                            ("diameters", self.diameters.reshape(n, s)),
+                            ("fractions", self.fractions.reshape(n, s)),
+                            ("alpha", self.alpha.reshape(n, s, s)),
+                            ("phi", self.phi.reshape(n))):
+            object.__setattr__(part, name, value[start:stop])
+        object.__setattr__(part, "d", self.d)
+        return part
+
     # --- shapes -----------------------------------------------------------------------
     @property
     def s(self) -> int:

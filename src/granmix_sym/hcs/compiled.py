@@ -8,8 +8,8 @@ same merit function, step cap, Armijo backtracking, stopping tests and statuses 
 Results agree with the NumPy path to rounding (tests/test_hcs_compiled.py), not bit for bit:
 the floating-point operations are the same but their grouping differs in places.
 
-Threads: the element loop releases the GIL; hcs() runs its chunks in ``threads()`` Python
-threads (``GRANMIX_THREADS``, default: the CPUs available), so that the NumPy set-up and
+Threads: the element loop releases the GIL; hcs() runs its chunks in parallel.threads()
+Python threads (``GRANMIX_THREADS``, default: the CPUs available), so that the NumPy set-up and
 finishing of one chunk overlaps the compiled loop of another.
 
 Caching: numba caches the compiled code on disk, but keys it on this file only; the generated
@@ -23,7 +23,6 @@ from __future__ import annotations
 import hashlib
 import inspect
 import math
-import os
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -62,16 +61,6 @@ _CONVERGED, _MAX_ITERATIONS, _LINE_SEARCH, _NON_FINITE, _NO_PROGRESS = (
 _RESIDUAL_TOL, _STEP_RTOL, _STEP_MAX = newton.RESIDUAL_TOL, newton.STEP_RTOL, newton.STEP_MAX
 _ARMIJO, _MAX_HALVINGS = newton.ARMIJO, newton.MAX_HALVINGS
 _DAMPED, _MAX_DAMPED = newton.DAMPED, newton.MAX_DAMPED
-
-
-def threads() -> int:
-    """Worker threads for a batch: $GRANMIX_THREADS, else the CPUs this process may use."""
-    value = os.environ.get("GRANMIX_THREADS")
-    if value:
-        if not value.isdigit() or int(value) < 1:
-            raise ValueError(f"GRANMIX_THREADS must be a positive integer, got {value!r}")
-        return int(value)
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
 def _kernel_key() -> str:

@@ -28,6 +28,7 @@ from granmix_sym.hcs.problem import Problem, build
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
 from granmix_sym.hcs.result import HCSResult
 from granmix_sym.mixture import Mixture
+from granmix_sym.parallel import threads
 
 APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
 BACKENDS = ("auto", "numpy", "compiled")
@@ -42,6 +43,12 @@ COMPILED_AVAILABLE = importlib.util.find_spec("numba") is not None
 MAX_ITERATIONS = 60
 WARM_START_TOL = 1e-3
 """Log-temperature step below which the Maxwellian warm start of a Sonine solve stops."""
+
+
+def auto_backend(n: int) -> str:
+    """The backend "auto" takes for a batch of n mixtures: "compiled" for n >=
+    COMPILED_MIN_BATCH when numba is installed, else "numpy"."""
+    return "compiled" if COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH else "numpy"
 
 
 def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
@@ -65,8 +72,7 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
         raise ValueError("backend 'compiled' needs numba: pip install granmix_sym[fast]")
     batch, s = mixture.batch_shape, mixture.s
     n = math.prod(batch)
-    use_compiled = backend == "compiled" or (
-        backend == "auto" and COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH)
+    use_compiled = (auto_backend(n) if backend == "auto" else backend) == "compiled"
     flat = (
         mixture.masses.reshape(n, s),
         mixture.diameters.reshape(n, s),
@@ -87,7 +93,7 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
             fields[name][rows] = value.T
 
     starts = range(0, n, chunk)
-    workers = _compiled().threads() if use_compiled else 1
+    workers = threads() if use_compiled else 1
     if workers > 1 and len(starts) > 1:
         # the compiled loop releases the GIL: chunks in parallel (disjoint rows of fields)
         with ThreadPoolExecutor(min(workers, len(starts))) as pool:

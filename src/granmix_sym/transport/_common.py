@@ -10,12 +10,25 @@ cost 10-30x more per element.
 
 from __future__ import annotations
 
+import math
 from types import ModuleType
 
 import numpy as np
 
+from granmix_sym.hcs.solve import auto_backend
 from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
+
+CHUNK = 16384
+"""Mixtures per chunk of the public transport functions (parallel.by_chunks): their
+(..., s, s) temporaries then stay in the CPU caches, and chunks run in parallel threads.
+The HCS backend is chosen once for the whole batch (whole_batch_backend), so that chunking
+never changes a number."""
+
+
+def whole_batch_backend(mixture: Mixture) -> str:
+    """The HCS backend hcs(mixture) would take for the whole batch ("auto")."""
+    return auto_backend(math.prod(mixture.batch_shape))
 
 
 class Context:

@@ -7,6 +7,7 @@ sigma_12 for s = 2), eta_b = (n T / nu) eta_b*, A_i reported as A_i / (n_i T).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -15,7 +16,17 @@ from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import transfer as _transfer
 from granmix_sym.generated import xi as _xi
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context, diag, largest, rowsum, solve_constrained, total
+from granmix_sym.parallel import by_chunks
+from granmix_sym.transport._common import (
+    CHUNK,
+    Context,
+    diag,
+    largest,
+    rowsum,
+    solve_constrained,
+    total,
+    whole_batch_backend,
+)
 from granmix_sym.transport.sensitivity import State, hcs_state, phi_direction, response
 
 
@@ -62,7 +73,12 @@ def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian") -> BulkV
     (Eq. 7.11, implied by the others; for s = 2 this is the review's elimination). The HCS
     gamma_i come from ``granmix_sym.hcs(mixture, approximation)``.
     """
-    state = hcs_state(mixture, approximation)
+    return by_chunks(mixture, partial(_bulk_viscosity, approximation=approximation,
+                                      backend=whole_batch_backend(mixture)), CHUNK)
+
+
+def _bulk_viscosity(mixture: Mixture, approximation: str, backend: str) -> BulkViscosity:
+    state = hcs_state(mixture, approximation, backend)
     return bulk_from_state(Context(mixture, state.gamma), state, approximation)
 
 

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context
+from granmix_sym.parallel import by_chunks
+from granmix_sym.transport._common import CHUNK, Context, whole_batch_backend
 from granmix_sym.transport.bulk import BulkViscosity, bulk_from_state
 from granmix_sym.transport.diffusion import Diffusion, diffusion_from_state
 from granmix_sym.transport.sensitivity import hcs_state
@@ -24,10 +26,17 @@ class TransportCoefficients:
 def transport_coefficients(mixture: Mixture,
                            approximation: str = "maxwellian") -> TransportCoefficients:
     """bulk_viscosity, shear_viscosity and (dilute) diffusion with one HCS solve (Eq. 6.1)."""
-    state = hcs_state(mixture, approximation)
+    return by_chunks(mixture, partial(_coefficients, approximation=approximation,
+                                      with_diffusion=mixture.dilute,
+                                      backend=whole_batch_backend(mixture)), CHUNK)
+
+
+def _coefficients(mixture: Mixture, approximation: str, with_diffusion: bool,
+                  backend: str = "auto") -> TransportCoefficients:
+    state = hcs_state(mixture, approximation, backend)
     ctx = Context(mixture, state.gamma)
     return TransportCoefficients(
         bulk=bulk_from_state(ctx, state, approximation),
         shear=shear_from_state(ctx, state),
-        diffusion=diffusion_from_state(ctx, state, approximation) if mixture.dilute else None,
+        diffusion=diffusion_from_state(ctx, state, approximation) if with_diffusion else None,
     )

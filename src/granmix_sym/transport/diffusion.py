@@ -17,13 +17,23 @@ abundant species is replaced by these constraints. For s = 2 this is Eqs. 6.3-6.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from granmix_sym.generated import nu_D as _nu_D
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context, diag, largest, rowsum, solve_constrained
+from granmix_sym.parallel import by_chunks
+from granmix_sym.transport._common import (
+    CHUNK,
+    Context,
+    diag,
+    largest,
+    rowsum,
+    solve_constrained,
+    whole_batch_backend,
+)
 from granmix_sym.transport.sensitivity import (
     State,
     composition_directions,
@@ -91,10 +101,17 @@ def diffusion(mixture: Mixture, equipartition: bool = False,
     rate of species 1 at gamma = 1, Eqs. 6.7-6.8) with its derivatives at fixed gamma.
     """
     _require_dilute(mixture)
+    return by_chunks(mixture, partial(_diffusion, equipartition=equipartition,
+                                      approximation=approximation,
+                                      backend=whole_batch_backend(mixture)), CHUNK)
+
+
+def _diffusion(mixture: Mixture, equipartition: bool, approximation: str,
+               backend: str) -> Diffusion:
     if equipartition:
         ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)))
         return _solve(ctx, *_equipartition(ctx, "species1"))
-    state = hcs_state(mixture, approximation)
+    state = hcs_state(mixture, approximation, backend)
     return diffusion_from_state(Context(mixture, state.gamma), state, approximation)
 
 

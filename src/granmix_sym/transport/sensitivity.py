@@ -41,9 +41,10 @@ def check_approximation(approximation: str) -> str:
     return approximation
 
 
-def hcs_state(mixture: Mixture, approximation: str = "maxwellian") -> State:
+def hcs_state(mixture: Mixture, approximation: str = "maxwellian",
+              backend: str = "auto") -> State:
     """The HCS temperature ratios, a2 and cooling rate of granmix_sym.hcs (review Sec. 3)."""
-    result = hcs(mixture, approximation=check_approximation(approximation))
+    result = hcs(mixture, approximation=check_approximation(approximation), backend=backend)
     return State(np.asarray(result.gamma, dtype=float), np.asarray(result.a2, dtype=float),
                  np.asarray(result.zeta, dtype=float), np.asarray(result.converged))
 

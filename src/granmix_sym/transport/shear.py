@@ -17,6 +17,7 @@ eta = (n T / nu) eta*.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -25,7 +26,16 @@ from granmix_sym.generated import tau as _tau
 from granmix_sym.generated import transfer as _transfer
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context, diag, rowsum, solve, total
+from granmix_sym.parallel import by_chunks
+from granmix_sym.transport._common import (
+    CHUNK,
+    Context,
+    diag,
+    rowsum,
+    solve,
+    total,
+    whole_batch_backend,
+)
 from granmix_sym.transport.bulk import eta_b_prime
 from granmix_sym.transport.sensitivity import State, hcs_state
 
@@ -57,10 +67,17 @@ def equipartition_state(ctx: Context) -> State:
 def shear_viscosity(mixture: Mixture, equipartition: bool = False,
                     approximation: str = "maxwellian") -> ShearViscosity:
     """eta*, first Sonine (module docstring); equipartition=True: gamma_i = 1 (Sec. 6 figures)."""
+    return by_chunks(mixture, partial(_shear_viscosity, equipartition=equipartition,
+                                      approximation=approximation,
+                                      backend=whole_batch_backend(mixture)), CHUNK)
+
+
+def _shear_viscosity(mixture: Mixture, equipartition: bool, approximation: str,
+                     backend: str) -> ShearViscosity:
     if equipartition:
         ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)))
         return shear_from_state(ctx, equipartition_state(ctx))
-    state = hcs_state(mixture, approximation)
+    state = hcs_state(mixture, approximation, backend)
     return shear_from_state(Context(mixture, state.gamma), state)
 
 
