@@ -23,7 +23,6 @@ from __future__ import annotations
 import hashlib
 import inspect
 import math
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -72,10 +71,10 @@ def _kernel_key() -> str:
 
 
 def solve(problem: Problem, approximation: str, max_iterations: int,
-          warm_start_tol: float, workers: int = 1) -> newton.Outcome:
+          warm_start_tol: float) -> newton.Outcome:
     """The Newton outcome of every mixture of ``problem`` (as newton.solve gives it for the
     rates of ``approximation``; Sonine solves warm-started from the Maxwellian iteration
-    stopped at the relative step ``warm_start_tol``), split over ``workers`` threads."""
+    stopped at the relative step ``warm_start_tol``), in this thread (the GIL released)."""
     if not AVAILABLE:
         raise RuntimeError("the compiled HCS backend needs numba (pip install granmix_sym[fast])")
     s, n = problem.s, problem.n
@@ -94,16 +93,7 @@ def solve(problem: Problem, approximation: str, max_iterations: int,
     residual = np.empty(n)
     args = (float(problem.d), s, data, max_iterations, warm_start_tol, y, state, status,
             iterations, residual)
-    solver = _SOLVERS[variant]
-    workers = min(workers, max(1, n // 2048))
-    if workers == 1:
-        solver(0, n, *args)
-    else:
-        bounds = np.linspace(0, n, workers + 1).astype(int)
-        with ThreadPoolExecutor(workers) as pool:
-            for job in [pool.submit(solver, lo, hi, *args)
-                        for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]:
-                job.result()
+    _SOLVERS[variant](0, n, *args)
     cols = state.T
     return newton.Outcome(
         y=np.ascontiguousarray(y.T),
