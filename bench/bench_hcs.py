@@ -75,14 +75,14 @@ def _fsolve_loop(mix, count: int) -> np.ndarray:
     from scipy.optimize import fsolve
 
     from granmix_sym import Mixture
-    from granmix_sym.integrals import pair_args
+    from granmix_sym.pairs import pair_table
 
     out = np.empty(count)
     for k in range(count):
         one = Mixture(mix.masses[k], mix.diameters[k], mix.fractions[k], mix.alpha[k],
                       mix.phi[k], mix.d)
         m, x, d = one.masses, one.fractions, one.d
-        w, mu, alpha = pair_args(one, one.theta(np.ones(2))).weight, one.mu.T, one.alpha
+        w, mu, alpha = pair_table(one, np.ones(2)).w, one.mu.T, one.alpha
 
         def residual(u, m=m, x=x, w=w, mu=mu, alpha=alpha, d=d):
             g2 = 1.0 / (x[0] * np.exp(u[0]) + x[1])

@@ -76,10 +76,10 @@ def _mixtures(n: int, s: int, rng: np.random.Generator):
 
 def _lambdified_integrals(mix, gamma, funcs) -> dict[str, np.ndarray]:
     """The same species sums as collision_integrals with lambdify'd pair kernels."""
-    from granmix_sym.integrals import pair_args
+    from granmix_sym.pairs import pair_table
 
-    p = pair_args(mix, mix.theta(gamma))
-    return {name: np.sum(p.weight * f(*p.args()), axis=-1) for name, f in funcs.items()}
+    p = pair_table(mix, gamma)
+    return {name: np.sum(p.w * f(*p.kernel_args()), axis=-1) for name, f in funcs.items()}
 
 
 def throughput_section() -> list[str]:

@@ -9,7 +9,7 @@ with w_ij = x_j chi_ij (sigma_ij/sigma_bar)^(d-1):
 
 from granmix_sym.symbolic.kernels import with_theta_derivatives
 from granmix_sym.symbolic.polynomials import S2, c4
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, d, theta_i, theta_j
 from granmix_sym.symbolic.weak_form import weak_form
 
@@ -33,4 +33,11 @@ def derive() -> Derivation:
         scalar_inputs=(d,),
         outputs=sum((with_theta_derivatives(o) for o in outs), ()),
         doc=__doc__,
+        sums=(
+            SpeciesSum("Lambda0", "vector", ("Lambda0_pair",), jacobian=True,
+                       doc="Lambda_i^(0) = sum_j w_ij Lambda0_pair(i, j)", equation="3.20"),
+            SpeciesSum("Lambda1", "matrix", ("Lambda1_self", "Lambda1_partner"), jacobian=True,
+                       doc="Lambda1[i, j] = Lambda_ij^(1), the coefficient of a2^(j) in Lambda_i",
+                       equation="3.20"),
+        ),
     )

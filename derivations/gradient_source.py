@@ -18,7 +18,7 @@ and the cooling rate Eq. 2.22 at f_j(r + sigma_ij). With X_j = d f_jM/dV = -(m_j
 
 import sympy as sp
 
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, alpha, d, mu, theta_i, theta_j
 from granmix_sym.symbolic.vectors import coefficient, dot, sq
 from granmix_sym.symbolic.weak_form import collision_integral
@@ -53,4 +53,16 @@ def derive() -> Derivation:
         scalar_inputs=(d,),
         outputs=outs,
         doc=__doc__,
+        sums=(
+            SpeciesSum("zeta10", "total", ("zeta10_pair",),
+                       weight=("x_i", "x_j", "gamma_i", "c_d"), prefactor=("density",),
+                       doc="zeta^(1,0)", equation="7.7"),
+            SpeciesSum("A", "vector", ("A_pair",), weight=("x_j", "c_d"),
+                       prefactor=("density", "gamma"), doc="A_i / (d^2 n_i T)",
+                       equation="7.12"),
+            SpeciesSum("eta_source", "vector", ("etak_pair",), weight=("x_j", "c_d"),
+                       prefactor=("density",),
+                       doc="collisional part of the shear-viscosity source of species i",
+                       equation="7.8"),
+        ),
     )

@@ -41,5 +41,6 @@ def derive() -> Derivation:
         outputs=forms.with_log_derivative(
             "zeta0", zeta0, r"\zeta^{(0)}_{ij}",
             "pair term of zeta_i^(0), Eq. 3.18, cancellation-free (eps_ij form)", DEGREE),
+        degrees={"zeta0": DEGREE},
         doc=__doc__,
     )

@@ -63,5 +63,6 @@ def derive() -> Derivation:
         inputs=(theta_i, theta_j, forms.q, forms.eps, d),
         scalar_inputs=(d,),
         outputs=sum((forms.with_log_derivative(*k) for k in kernels), ()),
+        degrees={k[0]: k[4] for k in kernels},
         doc=__doc__,
     )

@@ -14,7 +14,7 @@ nuD_pair = nuD_self is emitted; for s = 2 the matrix gives nu_D* of Eq. 6.6.
 
 import sympy as sp
 
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, d, theta_i, theta_j
 from granmix_sym.symbolic.vectors import dot
 from granmix_sym.symbolic.weak_form import weak_form_contracted
@@ -35,4 +35,7 @@ def derive() -> Derivation:
         outputs=(Output("nuD_pair", sp.factor(self_), r"\nu^{D}_{ij}",
                         "pair term of the momentum-moment collision matrix, Eq. 6.6"),),
         doc=__doc__,
+        sums=(SpeciesSum("nu", "pair", ("nuD_pair",), weight=("c",),
+                         doc="chi_ij (sigma_ij/sigma_bar)^(d-1) nuD_pair(i, j)",
+                         equation="6.6"),),
     )

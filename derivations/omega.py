@@ -10,7 +10,7 @@ For s = 2 these are the omega_11*, omega_12* of Eqs. 7.21-7.22 (sigma_bar = sigm
 """
 
 from granmix_sym.symbolic.polynomials import W, c2
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, d, theta_i, theta_j
 from granmix_sym.symbolic.weak_form import weak_form
 
@@ -31,4 +31,8 @@ def derive() -> Derivation:
                    r"\omega^{\mathrm{partner}}_{ij}", "i-j collisions acting on D_j, Eq. 7.22"),
         ),
         doc=__doc__,
+        sums=(SpeciesSum("omega", "matrix", ("omega_self", "omega_partner"),
+                         partner_weight=("w", "gamma_ratio"),
+                         doc="omega[i, j] = omega_ij*, the coefficient of varpi_j* in the W_i "
+                             "moment of Eq. 7.3", equation="7.21-7.22"),),
     )

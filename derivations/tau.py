@@ -15,7 +15,7 @@ Pi(a):Pi(b) = (a.b)^2 - a^2 b^2/d, and gamma_i/gamma_j = (m_i/m_j)(theta_j/theta
 
 import sympy as sp
 
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, d, mu, theta_i, theta_j
 from granmix_sym.symbolic.vectors import coefficient, dot, sq
 from granmix_sym.symbolic.weak_form import weak_form_contracted
@@ -46,4 +46,9 @@ def derive() -> Derivation:
                    "i-j collisions acting on C_j (first Sonine, Eq. 5.8)"),
         ),
         doc=__doc__,
+        sums=(SpeciesSum("tau", "matrix", ("tau_self", "tau_partner"),
+                         partner_weight=("x_i", "c"),
+                         doc="tau[i, j]: collision frequencies of the shear-viscosity moments "
+                             "(delta_ij sum_k w_ik tau_self + x_i c_ij tau_partner)",
+                         equation="5.14"),),
     )

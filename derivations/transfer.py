@@ -19,7 +19,7 @@ local first-order parts use D_i = f_iM W_i varpi_i/T_i (Eq. 7.18) and C_i = -f_i
 import sympy as sp
 
 from granmix_sym.symbolic.polynomials import W
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, alpha, d, mu, theta_i, theta_j
 from granmix_sym.symbolic.vectors import coefficient, dot, sq
 from granmix_sym.symbolic.weak_form import collision_integral
@@ -65,4 +65,20 @@ def derive() -> Derivation:
         scalar_inputs=(d,),
         outputs=outs,
         doc=__doc__,
+        sums=(
+            SpeciesSum("p_transfer", "total", ("p_pair",),
+                       weight=("x_i", "x_j", "gamma_i", "c_d"), prefactor=("density",),
+                       doc="p* - 1, the collisional transfer of the pressure", equation="3.5"),
+            SpeciesSum("eta_b_prime", "total", ("etab1_pair",),
+                       weight=("x_i", "x_j", "c_d1", "gamma_i"),
+                       prefactor=("density", "density"), doc="eta_b'*", equation="7.17"),
+            SpeciesSum("eta_b_second", "linear", ("etab2_self", "etab2_partner"),
+                       weight=("x_i", "x_j", "c_d"), prefactor=("density",),
+                       doc="eta_b''* for u = varpi*", equation="7.15"),
+            SpeciesSum("eta_collisional", "linear", ("etac_self", "etac_partner"),
+                       weight=("x_j", "c_d"), partner_weight=("x_i", "c_d"),
+                       prefactor=("density",),
+                       doc="the collisional transfer of eta* - (d/(d+2)) eta_b'* for u = eta_k*",
+                       equation="2.19"),
+        ),
     )

@@ -11,7 +11,7 @@ zeta^(1,1) = sum_i xi_i* varpi_i* (Eq. 7.26 for s = 2), with
 import sympy as sp
 
 from granmix_sym.symbolic.polynomials import W
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, alpha, d, mu, theta_i
 from granmix_sym.symbolic.vectors import r
 from granmix_sym.symbolic.weak_form import gaussian_integral
@@ -30,4 +30,7 @@ def derive() -> Derivation:
         outputs=(Output("xi_pair", sp.gammasimp(pre * moment), r"\xi_{ij}",
                         "pair term of xi_i*, Eq. 7.20 (without x_i w_ij)"),),
         doc=__doc__,
+        sums=(SpeciesSum("xi", "vector", ("xi_pair",), prefactor=("x",),
+                         doc="xi_i* = x_i sum_j w_ij xi_pair(i, j), the coefficient of varpi_i* "
+                             "in zeta^(1,1)", equation="7.20"),),
     )

@@ -7,7 +7,7 @@ units of Eq. 3.13).
 
 from granmix_sym.symbolic.kernels import with_theta_derivatives
 from granmix_sym.symbolic.polynomials import c2
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, d, theta_i
 from granmix_sym.symbolic.weak_form import weak_form
 
@@ -26,4 +26,6 @@ def derive() -> Derivation:
         scalar_inputs=(d,),
         outputs=with_theta_derivatives(pair),
         doc=__doc__,
+        sums=(SpeciesSum("zeta0", "vector", ("zeta0_pair",), jacobian=True,
+                         doc="zeta_i^(0) = sum_j w_ij zeta0_pair(i, j)", equation="3.18"),),
     )

@@ -9,7 +9,7 @@ zeta1_partner = -(2 theta_i/d) I_ij[c^2; 1, S2(theta_j c2^2)] (the a2 of the par
 
 from granmix_sym.symbolic.kernels import with_theta_derivatives
 from granmix_sym.symbolic.polynomials import S2, c2
-from granmix_sym.symbolic.store import Derivation, Output
+from granmix_sym.symbolic.store import Derivation, Output, SpeciesSum
 from granmix_sym.symbolic.symbols import PAIR_INPUTS, d, theta_i, theta_j
 from granmix_sym.symbolic.weak_form import weak_form
 
@@ -31,4 +31,7 @@ def derive() -> Derivation:
         scalar_inputs=(d,),
         outputs=with_theta_derivatives(self_) + with_theta_derivatives(partner),
         doc=__doc__,
+        sums=(SpeciesSum("zeta1", "matrix", ("zeta1_self", "zeta1_partner"), jacobian=True,
+                         doc="zeta1[i, j] = zeta_ij^(1), the coefficient of a2^(j) in zeta_i*",
+                         equation="3.17"),),
     )

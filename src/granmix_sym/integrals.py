@@ -1,13 +1,11 @@
-"""Species sums of the generated pair kernels: the collision integrals of a mixture.
+"""The collision integrals of a mixture: the generated species sums of the pair kernels.
 
 Every kernel in granmix_sym.generated is a function of one colliding pair (i, j),
-f(theta_i, theta_j, mu_ji, alpha_ij, d). Here the pair arrays are built with shape (..., s, s)
-and summed over partners with the weights of the reduced units of Eq. 3.13,
-
-    w_ij = x_j chi_ij (sigma_ij / sigma_bar)^(d-1),
-
-so that any number of species s works without re-deriving anything. All frequencies are in
-units of nu = n sigma_bar^(d-1) v_th, v_th = sqrt(2T/m_bar) (Eq. 3.13).
+f(theta_i, theta_j, mu_ji, alpha_ij, d), and its derivation declares how it is summed over
+partners (its ``sums``, emitted as the generated ``assemble``), with the weights of the reduced
+units of Eq. 3.13 from the pair table (granmix_sym.pairs), so that any number of species s
+works without re-deriving anything. All frequencies are in units of
+nu = n sigma_bar^(d-1) v_th, v_th = sqrt(2T/m_bar) (Eq. 3.13).
 """
 
 from __future__ import annotations
@@ -23,48 +21,12 @@ from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.generated import zeta1 as _zeta1
 from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
+from granmix_sym.pairs import PairTable, pair_table
 
 
-@dataclass(frozen=True)
-class PairArgs:
-    """Pair-kernel arguments broadcast to (..., s, s), and the partner weights w_ij."""
-
-    theta_i: np.ndarray
-    theta_j: np.ndarray
-    mu_ji: np.ndarray
-    alpha: np.ndarray
-    d: int
-    weight: np.ndarray
-
-    def args(self) -> tuple:
-        """Positional arguments of every pair kernel."""
-        return (self.theta_i, self.theta_j, self.mu_ji, self.alpha, self.d)
-
-
-def pair_args(mixture: Mixture, theta: np.ndarray) -> PairArgs:
-    """Pair arguments for Maxwellian parameters theta (..., s) (Eq. 3.15)."""
-    d = mixture.d
-    sigma_ratio = mixture.sigma_ij / mixture.sigma_bar[..., None, None]
-    weight = mixture.fractions[..., None, :] * mixture.chi * sigma_ratio ** (d - 1)
-    return PairArgs(
-        theta_i=theta[..., :, None],
-        theta_j=theta[..., None, :],
-        mu_ji=np.swapaxes(mixture.mu, -1, -2),
-        alpha=mixture.alpha,
-        d=d,
-        weight=weight,
-    )
-
-
-def _diag(values: np.ndarray) -> np.ndarray:
-    """(..., s) -> (..., s, s) diagonal matrices."""
-    s = values.shape[-1]
-    return values[..., :, None] * np.eye(s)
-
-
-def _sonine_matrix(p: PairArgs, self_: np.ndarray, partner: np.ndarray) -> np.ndarray:
-    """delta_ij sum_k w_ik self_ik + w_ij partner_ij: coefficient of a2^(j) in species i."""
-    return _diag(np.sum(p.weight * self_, axis=-1)) + p.weight * partner
+def species_sums(module, table: PairTable, **kwargs) -> dict[str, np.ndarray]:
+    """The species sums a generated module declares (its ``assemble``), at the pair table."""
+    return module.assemble(table, evaluate(module, *table.kernel_args()), **kwargs)
 
 
 @dataclass(frozen=True)
@@ -93,21 +55,16 @@ def collision_integrals(mixture: Mixture, gamma) -> CollisionIntegrals:
     """All Maxwellian and first-Sonine collision integrals at temperature ratios gamma_i = T_i/T.
 
     gamma has shape (..., s), > 0, with sum_i x_i gamma_i = 1 (Eq. 2.9). chi_ij is included
-    as in Eqs. 3.13 and 3.19; frequencies are in units of nu = n sigma_bar^(d-1) v_th.
+    as in Eqs. 3.13 and 3.19; frequencies are in units of nu = n sigma_bar^(d-1) v_th
+    (Eqs. 3.17-3.20, 7.20-7.22).
     """
-    g = mixture.check_gamma(gamma)
-    p = pair_args(mixture, mixture.theta(g))
-    z0 = evaluate(_zeta0, *p.args())
-    z1 = evaluate(_zeta1, *p.args())
-    lam = evaluate(_Lambda, *p.args())
-    om = evaluate(_omega, *p.args())
-    xi = evaluate(_xi, *p.args())
-    ratio = g[..., :, None] / g[..., None, :]
+    table = pair_table(mixture, mixture.check_gamma(gamma))
+    lam = species_sums(_Lambda, table)
     return CollisionIntegrals(
-        zeta0=np.sum(p.weight * z0["zeta0_pair"], axis=-1),
-        zeta1=_sonine_matrix(p, z1["zeta1_self"], z1["zeta1_partner"]),
-        Lambda0=np.sum(p.weight * lam["Lambda0_pair"], axis=-1),
-        Lambda1=_sonine_matrix(p, lam["Lambda1_self"], lam["Lambda1_partner"]),
-        omega=_sonine_matrix(p, om["omega_self"], ratio * om["omega_partner"]),
-        xi=mixture.fractions * np.sum(p.weight * xi["xi_pair"], axis=-1),
+        zeta0=species_sums(_zeta0, table)["zeta0"],
+        zeta1=species_sums(_zeta1, table)["zeta1"],
+        Lambda0=lam["Lambda0"],
+        Lambda1=lam["Lambda1"],
+        omega=species_sums(_omega, table)["omega"],
+        xi=species_sums(_xi, table)["xi"],
     )

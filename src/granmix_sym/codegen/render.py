@@ -21,6 +21,7 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
+from granmix_sym.codegen.assembly import assemble_context, degrees
 from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
 from granmix_sym.codegen.manifest import GENERATOR_VERSION, sha256_bytes
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
@@ -32,7 +33,7 @@ RESERVED_KERNEL_NAMES = frozenset({"granmix"})
 
 _RESERVED_INPUT_NAMES = frozenset(
     {"np", "math", "shape", "evaluate", "evaluate_generic", "evaluate_scalar", "INPUTS",
-     "OUTPUTS", "SPECIALISED"}
+     "OUTPUTS", "SPECIALISED", "assemble", "DEGREE", "table", "k", "a", "out"}
 )
 
 PACKAGE_INIT = '''"""Generated kernels (do not edit: regenerate with `make`)."""
@@ -203,6 +204,8 @@ def numpy_source(
         point_outputs=point_outputs,
         uses_math=any("math." in code for code in codes),
         specialised=[(d, specialised_name(derivation.name, d)) for d in specialised],
+        assembly=assemble_context(derivation),
+        degrees=degrees(derivation),
     )
     return _with_header("#", body, source=source, input_hash=input_hash)
 

@@ -5,10 +5,10 @@ Batch elements are flattened to n columns, in species-first layout: species arra
 Within each mixture the species are reordered so that the reference species (the one with the
 largest mole fraction, whose log-temperature the Newton iteration holds at 0) comes last;
 ``perm`` maps back. Species sums run over partners j with the weights of the reduced units of
-Eq. 3.13, w_ij = x_j chi_ij (sigma_ij/sigma_bar)^(d-1). Pair kernels are evaluated only for the
-P = s(s-1) ordered cross pairs (i, j != i), stored i-major (see :func:`cross_pairs`); the self
-pair (i, i) has theta_j = theta_i, so it is a homogeneous function of theta_i alone and is
-evaluated once, at y = 0.
+Eq. 3.13, w_ij = x_j chi_ij (sigma_ij/sigma_bar)^(d-1) (sigma_ij of Mixture.sigma_ij).
+Pair kernels are evaluated only for the P = s(s-1) ordered cross pairs (i, j != i), stored
+i-major (see :func:`cross_pairs`); the self pair (i, i) has theta_j = theta_i, so it is a
+homogeneous function of theta_i alone and is evaluated once, at y = 0.
 
 Kernel variables (derivations/_hcs_forms.py): q_ij = mu_ji (1 + alpha_ij); the cancellation-free
 eps_ij needs e_ij = mu_ji (1 - alpha_ij) and c_ij = m_ij / m_bar, m_ij = m_i m_j / (m_i + m_j).
@@ -21,7 +21,7 @@ from functools import cache
 
 import numpy as np
 
-from granmix_sym.chi import chi
+from granmix_sym.chi import chi, sigma_pair
 
 
 @cache
@@ -117,8 +117,7 @@ def build(masses, diameters, fractions, alpha, phi, d: int) -> Problem:
     m, sig, x, a = species(masses), species(diameters), species(fractions), pairs(alpha)
     i, j = cross_pairs(s)
     m_bar = np.mean(m, axis=0)
-    ratio = 0.5 * (sig[:, None] + sig[None, :]) / np.mean(sig, axis=0)
-    weight = x[None, :, :] * ratio ** (d - 1)
+    weight = x[None, :, :] * (pairs(sigma_pair(diameters)) / np.mean(sig, axis=0)) ** (d - 1)
     if np.any(phi):
         weight = weight * pairs(chi(phi, fractions, diameters, d))
     mi, mj = m[i], m[j]

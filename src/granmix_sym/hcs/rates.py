@@ -26,9 +26,9 @@ from granmix_sym.hcs.linalg import inverse, matmul, matvec
 from granmix_sym.hcs.problem import Problem, cross_pairs
 
 SONINE_VARIANTS = ("3.21", "3.24")
-DEGREE = {"zeta0": -0.5, "rhs_ratio": 0.0, "sonine_self": -0.5, "sonine_partner": -0.5,
-          "zeta1_self": -0.5, "zeta1_partner": -0.5}
-"""Homogeneity degrees of the kernels in (theta_i, theta_j) (stated in their derivations)."""
+DEGREE = {**hcs_maxwell.DEGREE, **hcs_sonine.DEGREE}
+"""Homogeneity degrees of the kernels in (theta_i, theta_j) (declared by their derivations and
+checked symbolically by the generator)."""
 
 
 @dataclass(frozen=True)

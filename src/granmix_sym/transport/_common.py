@@ -1,4 +1,4 @@
-"""Shared pieces of the transport solvers: the pair context, species sums and small solves.
+"""Shared pieces of the transport solvers: the context (pair table, species sums), small solves.
 
 Index convention (as in granmix_sym.integrals): species vectors (..., s), species pairs
 (..., s, s) with [..., i, j] = (i, j); leading axes are batch axes. Reduced units: frequencies
@@ -18,6 +18,7 @@ import numpy as np
 from granmix_sym.hcs.solve import auto_backend
 from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
+from granmix_sym.pairs import pair_table
 
 CHUNK = 16384
 """Mixtures per chunk of the public transport functions (parallel.by_chunks): their
@@ -32,70 +33,35 @@ def whole_batch_backend(mixture: Mixture) -> str:
 
 
 class Context:
-    """A mixture at temperature ratios gamma: pair-kernel arguments, weights, kernel cache.
+    """A mixture at temperature ratios gamma: its pair table, kernel outputs and species sums.
 
-    theta (..., s)   theta_i = m_i / (m_bar gamma_i) (Eq. 3.15)
-    args             (theta_i, theta_j, mu_ji, alpha_ij, d), the pair-kernel arguments
-    ratio_dm1        (sigma_ij/sigma_bar)^(d-1), (..., s, s)
-    c (..., s, s)    chi_ij (sigma_ij/sigma_bar)^(d-1); w = x_j c_ij (Eq. 3.13)
-    c_d, c_d1        chi_ij (sigma_ij/sigma_bar)^d and ^(d+1) (collisional transfer, Eq. 7.17)
-    density (...)    n sigma_bar^d
+    table   the :class:`~granmix_sym.pairs.PairTable` (weights w, c, c_d, c_d1, density, ...)
+    gamma, theta, x (..., s), s, d: shortcuts to the table's fields
     """
 
     def __init__(self, mixture: Mixture, gamma: np.ndarray):
         self.mixture, self.gamma = mixture, gamma
-        self.s, self.d, self.x = mixture.s, mixture.d, mixture.fractions
-        m = mixture.masses
-        self.theta = m / (mixture.m_bar[..., None] * gamma)
-        mu_ji = m[..., None, :] / (m[..., :, None] + m[..., None, :])
-        # contiguous full-shape arrays: the chunked kernel evaluation then never copies them
-        shape = mixture.alpha.shape
-        full = [np.ascontiguousarray(np.broadcast_to(v, shape), dtype=float)
-                for v in (self.theta[..., :, None], self.theta[..., None, :], mu_ji, mixture.alpha)]
-        self.args = (*full, self.d)
-        ratio = mixture.sigma_ij / mixture.sigma_bar[..., None, None]
-        self.ratio_dm1 = ratio ** (self.d - 1)
-        self.c = mixture.chi * self.ratio_dm1
-        self.w = self.x[..., None, :] * self.c
-        self.c_d = self.c * ratio
-        self.c_d1 = self.c_d * ratio
-        self.density = mixture.number_density_sigma_d()
+        self.table = pair_table(mixture, gamma)
+        self.s, self.d, self.x, self.theta = mixture.s, mixture.d, self.table.x, self.table.theta
         self._kernels: dict[str, dict[str, np.ndarray]] = {}
+        self._sums: dict[str, dict[str, np.ndarray]] = {}
         self.memo: dict[str, np.ndarray] = {}
         """Results shared by the solvers at this context (e.g. eta_b', used by bulk and shear)."""
 
     def kernel(self, module: ModuleType) -> dict[str, np.ndarray]:
         """The outputs of a generated pair kernel at this context (evaluated once)."""
         if module.__name__ not in self._kernels:
-            self._kernels[module.__name__] = evaluate(module, *self.args)
+            self._kernels[module.__name__] = evaluate(module, *self.table.kernel_args())
         return self._kernels[module.__name__]
 
-
-def rowsum(a: np.ndarray) -> np.ndarray:
-    """sum_j a[..., j] (the last axis), as a loop of batch-vectorised additions."""
-    out = a[..., 0].copy()
-    for j in range(1, a.shape[-1]):
-        out += a[..., j]
-    return out
-
-
-def total(a: np.ndarray) -> np.ndarray:
-    """sum_ij a[..., i, j]."""
-    return rowsum(rowsum(a))
-
-
-def diag(values: np.ndarray) -> np.ndarray:
-    """(..., s) -> (..., s, s) diagonal matrices."""
-    n = values.shape[-1]
-    out = np.zeros(values.shape + (n,))
-    for i in range(n):
-        out[..., i, i] = values[..., i]
-    return out
-
-
-def swap(pair: np.ndarray) -> np.ndarray:
-    """X[..., j, i]: a kernel of the (j, i) pair seen from species i."""
-    return np.swapaxes(pair, -1, -2)
+    def sums(self, module: ModuleType, a: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """The species sums the module's derivation declares (generated ``assemble``); with
+        Sonine coefficients ``a``, also the Jacobians of its Sonine terms (not cached)."""
+        if a is not None:
+            return module.assemble(self.table, self.kernel(module), a)
+        if module.__name__ not in self._sums:
+            self._sums[module.__name__] = module.assemble(self.table, self.kernel(module))
+        return self._sums[module.__name__]
 
 
 def largest(x: np.ndarray) -> np.ndarray:

@@ -11,6 +11,7 @@ from functools import partial
 
 import numpy as np
 
+from granmix_sym.assembly import rowsum
 from granmix_sym.generated import gradient_source as _source
 from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import transfer as _transfer
@@ -20,11 +21,8 @@ from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     CHUNK,
     Context,
-    diag,
     largest,
-    rowsum,
     solve_constrained,
-    total,
     whole_batch_backend,
 )
 from granmix_sym.transport.sensitivity import State, hcs_state, phi_direction, response
@@ -83,38 +81,27 @@ def _bulk_viscosity(mixture: Mixture, approximation: str, backend: str) -> BulkV
 
 
 def eta_b_prime(ctx: Context) -> np.ndarray:
-    """eta_b'* of Eqs. 7.14 / 7.17 (Maxwellians at the context's gamma; computed once)."""
-    if "eta_b_prime" not in ctx.memo:
-        xx = ctx.x[..., :, None] * ctx.x[..., None, :]
-        ctx.memo["eta_b_prime"] = ctx.density**2 * total(
-            xx * ctx.c_d1 * ctx.gamma[..., :, None] * ctx.kernel(_transfer)["etab1_pair"])
-    return ctx.memo["eta_b_prime"]
+    """eta_b'* of Eqs. 7.14 / 7.17 (Maxwellians at the context's gamma)."""
+    return ctx.sums(_transfer)["eta_b_prime"]
 
 
 def bulk_from_state(ctx: Context, state: State, approximation: str) -> BulkViscosity:
     """bulk_viscosity at a given HCS state and its Context."""
     gamma, zeta, x, d, s = state.gamma, state.zeta, ctx.x, ctx.d, ctx.s
-    tr, src = ctx.kernel(_transfer), ctx.kernel(_source)
-    n = ctx.density
-    xx_g = x[..., :, None] * x[..., None, :] * gamma[..., :, None]
-    p_star = 1.0 + n * total(xx_g * ctx.c_d * tr["p_pair"])
-    zeta10 = n * total(xx_g * ctx.c_d * src["zeta10_pair"])
-    a_red = n[..., None] * gamma * rowsum(x[..., None, :] * ctx.c_d * src["A_pair"])
+    tr, src = ctx.sums(_transfer), ctx.sums(_source)
+    p_star = 1.0 + tr["p_transfer"]
+    zeta10, a_red = src["zeta10"], src["A"]
     dphi = response(ctx, state, approximation, *phi_direction(ctx)).dgamma[..., 0]
     phi = np.asarray(ctx.mixture.phi)[..., None]
     rhs = gamma * (2.0 / d * (1.0 - p_star) - zeta10)[..., None] - phi * dphi - a_red
-    om = ctx.kernel(_omega)
-    ratio = gamma[..., :, None] / gamma[..., None, :]
-    omega = diag(rowsum(ctx.w * om["omega_self"])) + ctx.w * ratio * om["omega_partner"]
-    xi = x * rowsum(ctx.w * ctx.kernel(_xi)["xi_pair"])
-    matrix = (omega + 0.5 * zeta[..., None, None] * np.eye(s)
+    xi = ctx.sums(_xi)["xi"]
+    matrix = (ctx.sums(_omega)["omega"] + 0.5 * zeta[..., None, None] * np.eye(s)
               + gamma[..., :, None] * xi[..., None, :])
     varpi = solve_constrained(matrix, rhs, x, largest(x))
     zeta11 = rowsum(xi * varpi)
-    prime = eta_b_prime(ctx)
-    second = n * total(x[..., :, None] * x[..., None, :] * ctx.c_d
-                       * (tr["etab2_self"] * varpi[..., :, None]
-                          + tr["etab2_partner"] * varpi[..., None, :]))
+    prime = tr["eta_b_prime"]
+    second = _transfer.assemble(ctx.table, ctx.kernel(_transfer),
+                                u={"eta_b_second": varpi})["eta_b_second"]
     return BulkViscosity(
         p_star=p_star, zeta10=zeta10, A=d**2 * a_red, varpi=varpi,
         eta_b_prime=prime, eta_b_second=second, eta_b=prime + second,

@@ -21,6 +21,7 @@ from functools import partial
 
 import numpy as np
 
+from granmix_sym.assembly import diag, rowsum
 from granmix_sym.generated import nu_D as _nu_D
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.mixture import Mixture
@@ -28,9 +29,7 @@ from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     CHUNK,
     Context,
-    diag,
     largest,
-    rowsum,
     solve_constrained,
     whole_batch_backend,
 )
@@ -79,7 +78,7 @@ def _equipartition(ctx: Context, reference: str) -> tuple[State, np.ndarray, np.
     """
     z = ctx.kernel(_zeta0)["zeta0_pair"]
     dw, _ = composition_directions(ctx)
-    zeta_i = rowsum(ctx.w * z)
+    zeta_i = ctx.sums(_zeta0)["zeta0"]
     dzeta_i = rowsum(np.moveaxis(dw * z[..., None], -2, -1))  # (..., s, k)
     if reference == "species1":
         zeta, dzeta = zeta_i[..., 0], dzeta_i[..., 0, :]
@@ -146,7 +145,7 @@ def tracer_diffusion(mixture: Mixture, equipartition: bool = False,
 def _solve(ctx: Context, state: State, dgamma: np.ndarray, dzeta: np.ndarray) -> Diffusion:
     """The linear systems of the module docstring at a given state and derivatives."""
     x, gamma, zeta, s = ctx.x, state.gamma, state.zeta, ctx.s
-    nu = ctx.kernel(_nu_D)["nuD_pair"] * ctx.c * (1.0 - np.eye(s))
+    nu = ctx.sums(_nu_D)["nu"] * (1.0 - np.eye(s))
     m = ctx.mixture.masses
     r = m / rowsum(x * m)[..., None]
     laplacian = diag(rowsum(x[..., None, :] * nu)) - (x * r)[..., :, None] * nu / r[..., None, :]

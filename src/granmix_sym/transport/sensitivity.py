@@ -15,13 +15,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from granmix_sym.assembly import rowsum
 from granmix_sym.chi import moment, sigma_pair
 from granmix_sym.generated import Lambda as _Lambda
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.generated import zeta1 as _zeta1
 from granmix_sym.hcs import APPROXIMATIONS, hcs
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context, diag, largest, rowsum, solve
+from granmix_sym.transport._common import Context, largest, solve
 
 
 @dataclass(frozen=True)
@@ -65,21 +66,6 @@ def dchi_dphi(mixture: Mixture) -> np.ndarray:
     return np.zeros(mixture.alpha.shape)
 
 
-def _sum(weights: np.ndarray, q: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """sum_j W_ijk q_ij u_j for weights W (..., s, s, k): (..., s, k)."""
-    qu = q * u[..., None, :]
-    out = weights[..., :, 0, :] * qu[..., :, 0, None]
-    for j in range(1, q.shape[-1]):
-        out = out + weights[..., :, j, :] * qu[..., :, j, None]
-    return out
-
-
-def _jac(w: np.ndarray, dqi: np.ndarray, dqj: np.ndarray, theta: np.ndarray,
-         u: np.ndarray) -> np.ndarray:
-    """d/d ln gamma_l of F_i = sum_j w_ij q_ij u_j (theta_l = m_l/(m_bar gamma_l)): (..., s, s)."""
-    return diag(-theta * rowsum(w * dqi * u[..., None, :])) - w * dqj * (theta * u)[..., None, :]
-
-
 @dataclass(frozen=True)
 class Response:
     """Derivatives of the HCS state along k parameter directions.
@@ -91,34 +77,27 @@ class Response:
     dzeta: np.ndarray
 
 
-def _weighted(module_out: dict, name: str, w: np.ndarray, dweights: np.ndarray,
-              theta: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """F_i = sum_j w_ij q_ij u_j: (value, parameter derivatives, ln-gamma Jacobian at fixed u)."""
-    q, qi, qj = (module_out[name + sfx] for sfx in ("", "__dtheta_i", "__dtheta_j"))
-    return rowsum(w * q * u[..., None, :]), _sum(dweights, q, u), _jac(w, qi, qj, theta, u)
-
-
-def _sonine_term(module_out: dict, base: str, w: np.ndarray, dweights: np.ndarray,
-                 theta: np.ndarray, a: np.ndarray):
-    """sum_j M_ij a_j with M_ij = delta_ij sum_k w_ik self_ik + w_ij partner_ij (Eqs. 3.17, 3.20):
-    (value, parameter derivatives, ln-gamma Jacobian at fixed a, matrix M)."""
-    ones = np.ones_like(a)
-    sv, sd, sj = _weighted(module_out, base + "_self", w, dweights, theta, ones)
-    pv, pd, pj = _weighted(module_out, base + "_partner", w, dweights, theta, a)
-    matrix = diag(sv) + w * module_out[base + "_partner"]
-    return a * sv + pv, a[..., None] * sd + pd, a[..., :, None] * sj + pj, matrix
+def _derivatives(ctx: Context, module, name: str, dweights: np.ndarray,
+                 a: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
+    """The generated species sum ``name`` of ``module`` with its parameter derivatives along
+    dweights and its ln-gamma Jacobian: (value, d/dp, d/d ln gamma) for a vector sum F_i, and
+    ((M a)_i, d/dp, d/d ln gamma at fixed a, M) for a Sonine matrix M (Eqs. 3.17, 3.20)."""
+    out = module.assemble(ctx.table, ctx.kernel(module), dw=dweights, jacobian=True,
+                          **({} if a is None else {"a": a}))
+    if a is None:
+        return out[name], out[name + "__dw"], out[name + "__dy"]
+    return out[name + "__a"], out[name + "__dw_a"], out[name + "__dy_a"], out[name]
 
 
 def _sonine_system(ctx: Context, state: State, approximation: str, dweights: np.ndarray,
                    zeta0: tuple) -> tuple[np.ndarray, np.ndarray]:
     """Jacobian (..., 2s, 2s) and parameter derivatives (..., 2s, k) of (zeta_i*, E_i) in
     (ln gamma, a2); E_i = 0 is the a2 system 3.21 or 3.24, zeta_i* of Eq. 3.17."""
-    s, a, theta, w = ctx.s, state.a2, ctx.theta, ctx.w
+    s, a, theta = ctx.s, state.a2, ctx.theta
     z0, dz0, jz0 = zeta0
-    z1, dz1, jz1, zmat = _sonine_term(ctx.kernel(_zeta1), "zeta1", w, dweights, theta, a)
-    lam = ctx.kernel(_Lambda)
-    l0, dl0, jl0 = _weighted(lam, "Lambda0_pair", w, dweights, theta, np.ones_like(a))
-    _, dl1, jl1, lmat = _sonine_term(lam, "Lambda1", w, dweights, theta, a)
+    z1, dz1, jz1, zmat = _derivatives(ctx, _zeta1, "zeta1", dweights, a)
+    l0, dl0, jl0 = _derivatives(ctx, _Lambda, "Lambda0", dweights)
+    _, dl1, jl1, lmat = _derivatives(ctx, _Lambda, "Lambda1", dweights, a)
     k = ctx.d * (ctx.d + 2) / (2.0 * theta**2)
     eye = np.eye(s)
     if approximation == "sonine-3.21":
@@ -152,8 +131,7 @@ def response(ctx: Context, state: State, approximation: str, dweights: np.ndarra
     the Sonine approximations, the a2 system.
     """
     s, x, gamma = ctx.s, ctx.x, state.gamma
-    zeta0 = _weighted(ctx.kernel(_zeta0), "zeta0_pair", ctx.w, dweights, ctx.theta,
-                      np.ones_like(gamma))
+    zeta0 = _derivatives(ctx, _zeta0, "zeta0", dweights)
     if check_approximation(approximation) == "maxwellian":
         jac, dres = zeta0[2], zeta0[1]
     else:
@@ -182,7 +160,7 @@ def _row_combination(c: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 def phi_direction(ctx: Context) -> tuple[np.ndarray, np.ndarray]:
     """(dweights, dconstraint) for d/d phi at fixed composition, k = 1."""
-    dw = ctx.x[..., None, :] * dchi_dphi(ctx.mixture) * ctx.ratio_dm1
+    dw = ctx.x[..., None, :] * dchi_dphi(ctx.mixture) * ctx.table.sigma_ratio ** (ctx.d - 1)
     return dw[..., None], np.zeros(ctx.x.shape[:-1] + (1,))
 
 
@@ -195,6 +173,6 @@ def composition_directions(ctx: Context) -> tuple[np.ndarray, np.ndarray]:
     if not ctx.mixture.dilute:
         raise ValueError("composition derivatives are implemented for dilute mixtures (phi = 0)")
     v = np.eye(ctx.s) - ctx.x[..., None, :]  # v[..., k, j] = delta_kj - x_j
-    dw = np.swapaxes(v, -1, -2)[..., None, :, :] * ctx.ratio_dm1[..., None]
+    dw = np.swapaxes(v, -1, -2)[..., None, :, :] * ctx.table.c[..., None]  # chi_ij = 1
     dconstraint = rowsum(v * ctx.gamma[..., None, :])
     return dw, dconstraint

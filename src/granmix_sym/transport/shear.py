@@ -21,22 +21,14 @@ from functools import partial
 
 import numpy as np
 
+from granmix_sym.assembly import rowsum
 from granmix_sym.generated import gradient_source as _source
 from granmix_sym.generated import tau as _tau
 from granmix_sym.generated import transfer as _transfer
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import (
-    CHUNK,
-    Context,
-    diag,
-    rowsum,
-    solve,
-    total,
-    whole_batch_backend,
-)
-from granmix_sym.transport.bulk import eta_b_prime
+from granmix_sym.transport._common import CHUNK, Context, solve, whole_batch_backend
 from granmix_sym.transport.sensitivity import State, hcs_state
 
 
@@ -60,7 +52,7 @@ class ShearViscosity:
 
 def equipartition_state(ctx: Context) -> State:
     """gamma_i = 1 (ctx at gamma = 1) and the cooling rate sum_i x_i zeta_i^(0) (Eq. 3.8)."""
-    zeta = rowsum(ctx.x * rowsum(ctx.w * ctx.kernel(_zeta0)["zeta0_pair"]))
+    zeta = rowsum(ctx.x * ctx.sums(_zeta0)["zeta0"])
     return State(ctx.gamma, np.zeros_like(ctx.gamma), zeta, np.ones(zeta.shape, bool))
 
 
@@ -84,22 +76,18 @@ def _shear_viscosity(mixture: Mixture, equipartition: bool, approximation: str,
 def shear_from_state(ctx: Context, state: State) -> ShearViscosity:
     """shear_viscosity at a given state and its Context."""
     x, gamma, zeta, d, s = ctx.x, state.gamma, state.zeta, ctx.d, ctx.s
-    t = ctx.kernel(_tau)
-    n = ctx.density
     dense = not ctx.mixture.dilute
-    tau = diag(rowsum(ctx.w * t["tau_self"])) + x[..., :, None] * ctx.c * t["tau_partner"]
     rhs = x * gamma
     if dense:  # dilute: n = 0, no collisional transfer (the kernels are not evaluated)
-        source = ctx.kernel(_source)["etak_pair"]
-        rhs = rhs * (1.0 - n[..., None] * rowsum(x[..., None, :] * ctx.c_d * source))
-    eta_i = solve(tau - 0.5 * zeta[..., None, None] * np.eye(s), rhs)
+        rhs = rhs * (1.0 - ctx.sums(_source)["eta_source"])
+    eta_i = solve(ctx.sums(_tau)["tau"] - 0.5 * zeta[..., None, None] * np.eye(s), rhs)
     eta_k = rowsum(eta_i)
     eta_c = np.zeros_like(eta_k)
     if dense:
-        tr = ctx.kernel(_transfer)
-        eta_c = d / (d + 2.0) * eta_b_prime(ctx) + n * total(
-            ctx.c_d * (x[..., None, :] * tr["etac_self"] * eta_i[..., :, None]
-                       + x[..., :, None] * tr["etac_partner"] * eta_i[..., None, :]))
+        tr = ctx.sums(_transfer)
+        collisional = _transfer.assemble(ctx.table, ctx.kernel(_transfer),
+                                         u={"eta_collisional": eta_i})["eta_collisional"]
+        eta_c = d / (d + 2.0) * tr["eta_b_prime"] + collisional
     return ShearViscosity(eta=eta_k + eta_c, eta_kinetic=eta_k, eta_collisional=eta_c,
                           eta_species=eta_i, gamma=gamma, zeta=zeta,
                           converged=state.converged)
