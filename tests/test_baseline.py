@@ -5,7 +5,12 @@ every approximation on the stress grid and on random batches, and the collision 
 every transport coefficient on the random batches. Values are compared where the recorded
 solve converged; there the solve must still converge. The comparison is relative to the
 largest magnitude of the quantity within its batch element (quantities such as a2 and the
-off-diagonal diffusion coefficients cross zero).
+off-diagonal diffusion coefficients cross zero). One exception: d gamma_i / d phi, an implicit
+derivative that is often 1e-3 of gamma_i, is compared relative to max(|d gamma/d phi|,
+max_i gamma_i): phi is at most O(1), so an error in it counts against the gamma_i it moves,
+and relative to itself it is only as accurate as the rounding of the Jacobian it solves with
+allows (measured: a rounding-level change of the 4 x 4 HCS inverses moves it by 6e-14 of
+itself, 3e-16 of gamma).
 """
 
 from __future__ import annotations
@@ -55,6 +60,9 @@ def test_values_equal_the_recorded_ones(values, recorded):
         batch = ok.ndim
         axes = tuple(range(batch, old.ndim))
         scale = np.max(np.abs(old), axis=axes, keepdims=True) if axes else np.abs(old)
+        if key.endswith(".dgamma_dphi"):
+            gamma = recorded[key.removesuffix("dgamma_dphi") + "gamma"]
+            scale = np.maximum(scale, np.max(gamma, axis=-1, keepdims=True))
         scale = np.broadcast_to(scale, old.shape)
         with np.errstate(invalid="ignore", divide="ignore"):
             rel = np.where(scale > 0, np.abs(new - old) / scale, np.abs(new - old))

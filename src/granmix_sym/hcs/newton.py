@@ -23,8 +23,8 @@ from enum import IntEnum
 
 import numpy as np
 
-from granmix_sym.hcs.linalg import inverse, matvec
 from granmix_sym.hcs.rates import State, put_columns
+from granmix_sym.linalg import inverse, matvec
 
 RESIDUAL_TOL = 1e-13
 """Relative residual of Eq. 3.11 (see :func:`relative_residual`) required for convergence."""

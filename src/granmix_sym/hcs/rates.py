@@ -22,8 +22,8 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from granmix_sym.generated import hcs_maxwell, hcs_sonine
-from granmix_sym.hcs.linalg import inverse, matmul, matvec
 from granmix_sym.hcs.problem import Problem, cross_pairs
+from granmix_sym.linalg import inverse, matmul, matvec
 
 SONINE_VARIANTS = ("3.21", "3.24")
 DEGREE = {**hcs_maxwell.DEGREE, **hcs_sonine.DEGREE}

@@ -1,4 +1,4 @@
-"""Shared pieces of the transport solvers: the context (pair table, species sums), small solves.
+"""Shared pieces of the transport solvers: the context (pair table, species sums), chunking.
 
 Index convention (as in granmix_sym.integrals): species vectors (..., s), species pairs
 (..., s, s) with [..., i, j] = (i, j); leading axes are batch axes. Reduced units: frequencies
@@ -67,62 +67,3 @@ class Context:
 def largest(x: np.ndarray) -> np.ndarray:
     """Index (...) of the species with the largest mole fraction."""
     return np.argmax(x, axis=-1)
-
-
-def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a y = b for batches of small systems, a (..., n, n), b (..., n) or (..., n, k).
-
-    Gaussian elimination with partial pivoting, vectorised over the batch (the same algorithm
-    as LAPACK's gesv, without its per-matrix call overhead).
-    """
-    n = a.shape[-1]
-    vector = b.ndim == a.ndim - 1
-    bb = b[..., None] if vector else b
-    rows = [[a[..., i, j] for j in range(n)] + [bb[..., i, q] for q in range(bb.shape[-1])]
-            for i in range(n)]
-    out = _eliminate(rows, n)
-    return out[..., 0] if vector else out
-
-
-def _eliminate(rows: list[list[np.ndarray]], n: int) -> np.ndarray:
-    """Solve the augmented system given as rows of batch arrays [a_i0 .. a_i(n-1), b_i0 ..]."""
-    k = len(rows[0]) - n
-    for col in range(n):
-        for i in range(col + 1, n):
-            flip = np.abs(rows[i][col]) > np.abs(rows[col][col])
-            if np.any(flip):
-                top, low = rows[col], rows[i]
-                rows[col] = [np.where(flip, lo, hi) for hi, lo in zip(top, low, strict=True)]
-                rows[i] = [np.where(flip, hi, lo) for hi, lo in zip(top, low, strict=True)]
-        pivot = rows[col][col]
-        for i in range(col + 1, n):
-            f = rows[i][col] / pivot
-            rows[i] = rows[i][:col + 1] + [rows[i][j] - f * rows[col][j]
-                                           for j in range(col + 1, n + k)]
-    y = [None] * n
-    for i in reversed(range(n)):
-        y[i] = [rows[i][n + q] for q in range(k)]
-        for j in range(i + 1, n):
-            y[i] = [yq - rows[i][j] * yj for yq, yj in zip(y[i], y[j], strict=True)]
-        y[i] = [yq / rows[i][i] for yq in y[i]]
-    return np.stack([np.stack(np.broadcast_arrays(*yi), axis=-1) for yi in y], axis=-2)
-
-
-def solve_constrained(matrix: np.ndarray, rhs: np.ndarray, weights: np.ndarray,
-                      row: np.ndarray) -> np.ndarray:
-    """Solve matrix y = rhs with equation ``row`` replaced by sum_i weights_i y_i = 0.
-
-    matrix (..., s, s); rhs (..., s) or (..., s, k); weights (..., s); row (...) integer.
-    The replaced equation must be implied by the others and the constraint (solubility); the
-    replacement keeps the system regular for elastic collisions and well conditioned near them.
-    """
-    s = matrix.shape[-1]
-    vector = rhs.ndim == matrix.ndim - 1
-    b = rhs[..., None] if vector else rhs
-    rows = []
-    for i in range(s):
-        here = row == i
-        rows.append([np.where(here, weights[..., j], matrix[..., i, j]) for j in range(s)]
-                    + [np.where(here, 0.0, b[..., i, q]) for q in range(b.shape[-1])])
-    out = _eliminate(rows, s)
-    return out[..., 0] if vector else out

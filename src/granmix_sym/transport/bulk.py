@@ -16,13 +16,13 @@ from granmix_sym.generated import gradient_source as _source
 from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import transfer as _transfer
 from granmix_sym.generated import xi as _xi
+from granmix_sym.linalg import solve_constrained
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     CHUNK,
     Context,
     largest,
-    solve_constrained,
     whole_batch_backend,
 )
 from granmix_sym.transport.sensitivity import State, hcs_state, phi_direction, response

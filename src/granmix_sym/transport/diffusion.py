@@ -24,13 +24,13 @@ import numpy as np
 from granmix_sym.assembly import diag, rowsum
 from granmix_sym.generated import nu_D as _nu_D
 from granmix_sym.generated import zeta0 as _zeta0
+from granmix_sym.linalg import solve_constrained
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     CHUNK,
     Context,
     largest,
-    solve_constrained,
     whole_batch_backend,
 )
 from granmix_sym.transport.sensitivity import (

@@ -21,8 +21,9 @@ from granmix_sym.generated import Lambda as _Lambda
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.generated import zeta1 as _zeta1
 from granmix_sym.hcs import APPROXIMATIONS, hcs
+from granmix_sym.linalg import solve
 from granmix_sym.mixture import Mixture
-from granmix_sym.transport._common import Context, largest, solve
+from granmix_sym.transport._common import Context, largest
 
 
 @dataclass(frozen=True)

@@ -26,9 +26,10 @@ from granmix_sym.generated import gradient_source as _source
 from granmix_sym.generated import tau as _tau
 from granmix_sym.generated import transfer as _transfer
 from granmix_sym.generated import zeta0 as _zeta0
+from granmix_sym.linalg import solve
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import CHUNK, Context, solve, whole_batch_backend
+from granmix_sym.transport._common import CHUNK, Context, whole_batch_backend
 from granmix_sym.transport.sensitivity import State, hcs_state
 
 
