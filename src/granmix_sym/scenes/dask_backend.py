@@ -3,7 +3,7 @@
 Without an address a local cluster is started for the run (one single-threaded worker
 process per core, so that switching kernels with ``[run] kernels`` is safe); with one, the
 chunks go to that existing distributed scheduler. Each chunk is one task running
-:func:`granmix_sym.scenes.runner.run_chunk`; results come back in chunk order.
+:func:`granmix_sym.scenes.task.run_chunk`; results come back in chunk order.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from granmix_sym.scenes.spec import Scene
+from granmix_sym.scenes.task import run_chunk
 
 
 def client(address: str | None):
@@ -32,8 +33,6 @@ def client(address: str | None):
 def map_chunks(scene: Scene, ranges: list[tuple[int, int]],
                address: str | None) -> Iterator[tuple[dict[str, Any], list]]:
     """(values, trace) of every chunk ``ranges``, evaluated as Dask tasks, in order."""
-    from granmix_sym.scenes.runner import run_chunk
-
     with client(address) as dask_client:
         remote_scene = dask_client.scatter(scene, broadcast=True)
         futures = [dask_client.submit(run_chunk, remote_scene, start, stop, pure=False)

@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from granmix_sym.scenes.errors import SceneError
-from granmix_sym.scenes.evaluate import NodeError, TraceEntry, evaluate_chunk, kernel_mode
-from granmix_sym.scenes.graph import resolve, scene_nodes
+from granmix_sym.scenes import dask_backend
+from granmix_sym.scenes.evaluate import TraceEntry
+from granmix_sym.scenes.graph import scene_nodes
 from granmix_sym.scenes.spec import Scene
-from granmix_sym.scenes.sweep import FIELDS, chunk
+from granmix_sym.scenes.task import chunk_ranges, run_chunk
 
 
 @dataclass(frozen=True)
@@ -46,30 +46,12 @@ class SceneResult:
         return tuple(entry.node for entry in self.trace)
 
 
-def chunk_ranges(size: int, chunk_size: int) -> list[tuple[int, int]]:
-    """[(start, stop)] covering 0..size-1 (one empty-sweep point if size is 0-dimensional)."""
-    return [(start, min(size, start + chunk_size)) for start in range(0, size, chunk_size)]
-
-
-def run_chunk(scene: Scene, start: int, stop: int) -> tuple[dict[str, Any], list[TraceEntry]]:
-    """Evaluate the outputs of ``scene`` on sweep points start..stop-1 (one Dask task)."""
-    nodes = resolve(scene.outputs, scene.dilute)
-    with kernel_mode(scene.kernels, scene.base.d):
-        part = chunk(scene.base, scene.sweep, start, stop, scene.dsmc)
-        try:
-            return evaluate_chunk(nodes, scene.outputs, part, scene.trace_memory)
-        except NodeError as error:
-            raise _located(scene, error) from None
-
-
 def run(scene: Scene, dask: str | bool | None = None) -> SceneResult:
     """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address)."""
     size = scene.sweep.size
     ranges = chunk_ranges(size, scene.chunk_size)
     if dask:
-        from granmix_sym.scenes.dask_backend import map_chunks
-
-        parts = map_chunks(scene, ranges, None if dask is True else dask)
+        parts = dask_backend.map_chunks(scene, ranges, None if dask is True else dask)
     else:
         parts = (run_chunk(scene, start, stop) for start, stop in ranges)
     data, trace = _assemble(parts, ranges, size)
@@ -103,20 +85,3 @@ def _flatten(values: dict[str, Any]) -> dict[str, np.ndarray]:
         else:
             out[name] = np.asarray(value, dtype=float)
     return out
-
-
-def _located(scene: Scene, error: NodeError) -> SceneError:
-    """A SceneError at the most relevant key: for an invalid mixture the axis setting the bad
-    parameter (else [mixture]), for any other node the outputs."""
-    message = error.message
-    if error.node != "mixture":
-        return scene.error(f"computing {error.node}: {message}", ("outputs",))
-    field = next((f for f in FIELDS if message.startswith(f)), None)
-    key: tuple = ("mixture",)
-    for k, axis in enumerate(scene.sweep.axes):
-        paths = [axis.parameter] if axis.parameter else []
-        paths += [p for p, _ in axis.assign]
-        if field and any(p.field == field for p in paths):
-            key = ("sweep", k)
-            break
-    return scene.error(f"invalid mixture in the sweep: {message}", key)
