@@ -15,6 +15,7 @@ from math import gamma, pi, sqrt
 import numpy as np
 
 from granmix_sym import Mixture
+from granmix_sym.hcs.approximation import SONINE_3_21, SONINE_3_24
 from granmix_sym.integrals import collision_integrals
 
 
@@ -52,7 +53,7 @@ def _monocomponent_a2(alpha: float, d: int, system: str) -> float:
     k = d * (d + 2) / 2  # theta = 1 for one species
     z0, z1, l0, l1 = ci.zeta0[0], ci.zeta1[0, 0], ci.Lambda0[0], ci.Lambda1[0, 0]
     rhs = -k * z0 - l0
-    if system == "3.21":
+    if system == SONINE_3_21:
         return rhs / (l1 + k * (z0 + z1))
     return rhs / (l1 + k * z1 - l0)
 
@@ -66,8 +67,8 @@ def check_eqs_3_26_3_27() -> float:
                                                      + 30 * (1 - a) * a * a)
             e27 = 16 * (1 - a) * (1 - 2 * a * a) / (25 + 24 * d - (57 - 8 * d) * a
                                                      - 2 * (1 - a) * a * a)
-            worst = max(worst, abs(_monocomponent_a2(a, d, "3.21") / e26 - 1),
-                        abs(_monocomponent_a2(a, d, "3.24") / e27 - 1))
+            worst = max(worst, abs(_monocomponent_a2(a, d, SONINE_3_21) / e26 - 1),
+                        abs(_monocomponent_a2(a, d, SONINE_3_24) / e27 - 1))
     return worst
 
 

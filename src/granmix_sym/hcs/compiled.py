@@ -37,6 +37,7 @@ from granmix_sym.generated import (
     hcs_sonine_d3,
 )
 from granmix_sym.hcs import newton
+from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_21, SONINE_3_24
 from granmix_sym.hcs.problem import Problem
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates, State
 
@@ -46,7 +47,7 @@ except ImportError:  # pragma: no cover - exercised when numba is absent
     numba = None
 
 AVAILABLE = numba is not None
-VARIANT = {"maxwellian": 0, "sonine-3.21": 1, "sonine-3.24": 2}
+VARIANT = {MAXWELLIAN: 0, SONINE_3_21: 1, SONINE_3_24: 2}
 """approximation -> the integer the compiled code branches on."""
 _SONINE_SELF = ("rhs_ratio", "sonine_self", "sonine_partner", "zeta1_self", "zeta1_partner")
 """The self-pair Sonine values (rates.SonineRates.self_values) in the order of the data rows."""
@@ -83,7 +84,7 @@ def solve(problem: Problem, approximation: str, max_iterations: int,
     columns = [problem.x, problem.mass, maxwellian.self_zeta0, problem.w, problem.q,
                problem.e, problem.c]
     if variant:
-        sv = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian).self_values
+        sv = SonineRates(problem, approximation, maxwellian).self_values
         columns += [sv[k] for k in _SONINE_SELF]
     # one row of constants per mixture (a single memory stream for the element loop)
     data = np.ascontiguousarray(np.concatenate(columns, axis=0).T)

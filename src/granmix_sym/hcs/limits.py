@@ -20,21 +20,21 @@ import math
 
 import numpy as np
 
+from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_21, check_approximation
 from granmix_sym.hcs.problem import Problem, cross_pairs
 
 
 def a2_monocomponent(alpha, d: int, approximation: str) -> np.ndarray:
     """a2 of mechanically equivalent species: Eq. 3.26 ("sonine-3.21"), Eq. 3.27
     ("sonine-3.24"), 0 ("maxwellian")."""
+    check_approximation(approximation)
     a = np.asarray(alpha, dtype=float)
-    if approximation == "maxwellian":
+    if approximation == MAXWELLIAN:
         return np.zeros_like(a)
     num = 16.0 * (1.0 - a) * (1.0 - 2.0 * a**2)
-    if approximation == "sonine-3.21":
+    if approximation == SONINE_3_21:
         return num / (9.0 + 24.0 * d - (41.0 - 8.0 * d) * a + 30.0 * (1.0 - a) * a**2)
-    if approximation == "sonine-3.24":
-        return num / (25.0 + 24.0 * d - (57.0 - 8.0 * d) * a - 2.0 * (1.0 - a) * a**2)
-    raise ValueError(f"unknown approximation {approximation!r}")
+    return num / (25.0 + 24.0 * d - (57.0 - 8.0 * d) * a - 2.0 * (1.0 - a) * a**2)
 
 
 def tracer_ratio_elastic_host(alpha_12, mass_ratio_21) -> np.ndarray:

@@ -22,10 +22,10 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from granmix_sym.generated import hcs_maxwell, hcs_sonine
+from granmix_sym.hcs.approximation import SONINE, SONINE_3_21, check_approximation
 from granmix_sym.hcs.linalg import inverse, matmul, matvec
 from granmix_sym.hcs.problem import Problem, cross_pairs
 
-SONINE_VARIANTS = ("3.21", "3.24")
 DEGREE = {"zeta0": -0.5, "rhs_ratio": 0.0, "sonine_self": -0.5, "sonine_partner": -0.5,
           "zeta1_self": -0.5, "zeta1_partner": -0.5}
 """Homogeneity degrees of the kernels in (theta_i, theta_j) (stated in their derivations)."""
@@ -164,9 +164,7 @@ class SonineRates:
 
     def __init__(self, problem: Problem, variant: str, maxwellian: MaxwellianRates | None = None,
                  self_values: dict[str, np.ndarray] | None = None) -> None:
-        if variant not in SONINE_VARIANTS:
-            raise ValueError(f"Sonine variant must be one of {SONINE_VARIANTS}, got {variant!r}")
-        self.problem, self.variant = problem, variant
+        self.problem, self.variant = problem, check_approximation(variant, SONINE)
         self.maxwellian = maxwellian or MaxwellianRates(problem)
         if self_values is None:
             theta = problem.mass
@@ -199,7 +197,7 @@ class SonineRates:
         b = -_pair_sum(zs * rs, w * z * r)
         n_matrix = _pair_matrix(sv["sonine_self"] + sv["sonine_partner"],
                                 w * k["sonine_self"], w * k["sonine_partner"])
-        extra = zeta0 if self.variant == "3.21" else zeta0 + b
+        extra = zeta0 if self.variant == SONINE_3_21 else zeta0 + b
         m = n_matrix + np.eye(s)[:, :, None] * extra[None]
         m_inv = inverse(m)
         a2 = matvec(m_inv, b)
@@ -207,7 +205,7 @@ class SonineRates:
 
         # G_i = (M a2 - b)_i = sum_j w_ij g_ij at fixed a2,
         #   g = a_i S + a_j P + a_i z + c z r,  c = 1 (Eq. 3.21) or 1 - a_i (Eq. 3.24)
-        c_self, c_cross = (1.0, 1.0) if self.variant == "3.21" else (1.0 - a2, 1.0 - ai)
+        c_self, c_cross = (1.0, 1.0) if self.variant == SONINE_3_21 else (1.0 - a2, 1.0 - ai)
 
         def g_derivative(deriv: str, z_d: np.ndarray, r_d: np.ndarray) -> np.ndarray:
             return w * (ai * k["sonine_self" + deriv] + aj * k["sonine_partner" + deriv]

@@ -23,6 +23,7 @@ from types import ModuleType
 import numpy as np
 
 from granmix_sym.hcs import newton
+from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_24, check_approximation
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
@@ -30,7 +31,6 @@ from granmix_sym.hcs.result import HCSResult
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import threads
 
-APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
 BACKENDS = ("auto", "numpy", "compiled")
 COMPILED_MIN_BATCH = 4096
 """Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
@@ -51,7 +51,7 @@ def auto_backend(n: int) -> str:
     return "compiled" if COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH else "numpy"
 
 
-def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
+def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
         backend: str = "auto") -> HCSResult:
     """Temperature ratios, Sonine coefficients and cooling rate of the HCS (Eqs. 3.11-3.24).
 
@@ -64,8 +64,7 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
     """
     if not isinstance(mixture, Mixture):
         raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
-    if not isinstance(approximation, str) or approximation not in APPROXIMATIONS:
-        raise ValueError(f"approximation must be one of {APPROXIMATIONS}, got {approximation!r}")
+    check_approximation(approximation)
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "compiled" and not COMPILED_AVAILABLE:
@@ -117,13 +116,13 @@ def _solve_chunk(problem: Problem, approximation: str,
                                                WARM_START_TOL))
     maxwellian = MaxwellianRates(problem)
     y0 = np.zeros((problem.s, problem.n))
-    if approximation == "maxwellian":
+    if approximation == MAXWELLIAN:
         out = newton.solve(maxwellian, y0, MAX_ITERATIONS)
     else:
         warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
                             stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
         start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
-        rates = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian)
+        rates = SonineRates(problem, approximation, maxwellian)
         out = newton.solve(rates, start, MAX_ITERATIONS)
     return _finish(problem, out)
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from granmix_sym.hcs import hcs
+from granmix_sym.hcs import APPROXIMATIONS, hcs
 from granmix_sym.integrals import collision_integrals
 from granmix_sym.mixture import Mixture
 from granmix_sym.transport import Context
@@ -30,7 +30,7 @@ from granmix_sym.transport.diffusion import diffusion, diffusion_from_state, tra
 from granmix_sym.transport.sensitivity import State
 from granmix_sym.transport.shear import shear_from_state, shear_viscosity
 
-HCS_APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
+HCS_APPROXIMATIONS = APPROXIMATIONS
 TRANSPORT_APPROXIMATIONS = (*HCS_APPROXIMATIONS, "equipartition")
 EQUIPARTITION = "equipartition"
 

@@ -15,10 +15,10 @@ import sys
 import numpy as np
 
 from granmix_sym.cliargs import add_mixture_arguments, mixture_from_args
+from granmix_sym.hcs import APPROXIMATIONS
 from granmix_sym.mixture import Mixture
 from granmix_sym.transport.bulk import bulk_viscosity
 from granmix_sym.transport.diffusion import diffusion
-from granmix_sym.transport.sensitivity import APPROXIMATIONS
 from granmix_sym.transport.shear import shear_viscosity
 
 QUANTITIES = ("D", "DT", "eta", "eta_b", "varpi", "zeta_U")

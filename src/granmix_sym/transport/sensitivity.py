@@ -19,7 +19,7 @@ from granmix_sym.chi import moment, sigma_pair
 from granmix_sym.generated import Lambda as _Lambda
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.generated import zeta1 as _zeta1
-from granmix_sym.hcs import APPROXIMATIONS, hcs
+from granmix_sym.hcs import check_approximation, hcs
 from granmix_sym.mixture import Mixture
 from granmix_sym.transport._common import Context, diag, largest, rowsum, solve
 
@@ -32,13 +32,6 @@ class State:
     a2: np.ndarray
     zeta: np.ndarray
     converged: np.ndarray
-
-
-def check_approximation(approximation: str) -> str:
-    """Validate an approximation name (those of the HCS solver)."""
-    if approximation not in APPROXIMATIONS:
-        raise ValueError(f"approximation must be one of {APPROXIMATIONS}, got {approximation!r}")
-    return approximation
 
 
 def hcs_state(mixture: Mixture, approximation: str = "maxwellian",
