@@ -15,7 +15,7 @@ import pytest
 from granmix_sym import Mixture
 from granmix_sym.dsmc import DsmcResult, accel, simulate
 from granmix_sym.dsmc.cli import checkpoint_path, main
-from granmix_sym.dsmc.figdata import Budget, fig1_series, figure_points, stationary_point
+from granmix_sym.dsmc.figdata import scene_points, stationary_point, time_series
 
 MIX = Mixture([2.0, 1.0], [1.0, 1.2], [0.4, 0.6], 0.7)
 SMALL = dict(particles=2000, collisions_per_particle=10, replicas=2, seed=7, substep=0.02)
@@ -234,56 +234,65 @@ def test_numpy_and_numba_backends_agree_statistically():
     assert abs(a.zeta_mean - b.zeta_mean) < 3 * math.hypot(a.zeta_stderr, b.zeta_stderr)
 
 
-TINY = Budget(particles=600, replicas=2, collisions_per_particle=3,
-              fig1_collisions_per_particle=3)
+TINY = dict(particles=600, replicas=2, collisions_per_particle=3, seed=1, backend="numpy",
+            substep=0.05)
 
 
 def test_figure_hooks_return_series_and_points():
-    series = fig1_series(TINY, backend="numpy", substep=0.05)
-    assert set(series) == {(0.5, 0.5), (0.5, 0.8), (10.0, 0.5), (10.0, 0.8)}
-    s = series[(10.0, 0.5)]
+    s = time_series(Mixture([10.0, 1.0], [1.0, 1.0], [0.5, 0.5], 0.5),
+                    TINY | {"sample_every": 0.25})
     assert s["t_over_t0"].shape == s["ratio"].shape == s["ratio_stderr"].shape
     assert s["ratio"][0] == pytest.approx(1.0) and s["ratio"][-1] > 1.5
-    pt = stationary_point(MIX, TINY, backend="numpy", substep=0.05)
+    pt = stationary_point(MIX, TINY)
     assert pt["ratio"] > 1.0 and len(pt["gamma"]) == len(pt["a2_stderr"]) == 2
 
 
 def test_figure_points_cover_the_captions():
-    pts = figure_points()
-    assert len({p.key for p in pts}) == len(pts)
-    count = {f: sum(p.figure == f for p in pts) for f in {p.figure for p in pts}}
-    assert count == {"fig2_fig3": 27, "fig4": 6, "ternary_dilute": 9, "ternary_dense": 9,
-                     "fig6a": 28, "fig6b": 20}
-    for p in pts:
-        mix = p.mixture()
-        if p.figure == "fig6b":  # equal species volume fractions x_1 sigma_1^3 = x_2 sigma_2^3
-            x, sig = mix.fractions, mix.diameters
-            assert x[0] * sig[0] ** 3 == pytest.approx(x[1] * sig[1] ** 3)
+    from granmix_sym.figures._scene import load_scene
+
+    pts = {n: scene_points(load_scene(n)) for n in ("fig1", "fig2", "fig3", "fig4", "fig6a",
+                                                    "fig6b", "ternary_dilute", "ternary_dense")}
+    assert {n: len(p) for n, p in pts.items()} == {
+        "fig1": 4, "fig2": 27, "fig3": 27, "fig4": 6, "fig6a": 28, "fig6b": 20,
+        "ternary_dilute": 9, "ternary_dense": 9}
+    assert all(len({p.key for p in points}) == len(points) for points in pts.values())
+    for p in pts["fig6b"]:  # equal species volume fractions x_1 sigma_1^3 = x_2 sigma_2^3
+        x, sig = p.mixture.fractions, p.mixture.diameters
+        assert x[0] * sig[0] ** 3 == pytest.approx(x[1] * sig[1] ** 3)
+    assert [p.coordinates["alpha12"] for p in pts["fig4"]] == [0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
 
 
 def test_dsmc_points_cache_is_filled_once_and_resumable(tmp_path, monkeypatch):
-    from granmix_sym.figures import dsmc_points
+    import dataclasses
 
-    chosen = [p for p in figure_points() if p.figure == "fig4"][:2]
-    monkeypatch.setattr(dsmc_points, "figure_points", lambda: chosen)
-    monkeypatch.setattr(dsmc_points, "QUICK", TINY)
+    from granmix_sym.figures import _scene, dsmc_points
+
+    fig4 = dataclasses.replace(_scene.load_scene("fig4"), dsmc=TINY,
+                               dsmc_points={"alpha12": np.array([0.5, 0.6])})
+    fig1 = dataclasses.replace(_scene.load_scene("fig1"), dsmc=TINY | {"sample_every": 0.25})
+    monkeypatch.setattr(_scene, "scene_names", lambda: ["fig4", "fig1"])
+    monkeypatch.setattr(_scene, "load_scene", {"fig4": fig4, "fig1": fig1}.get)
     calls = []
     real = dsmc_points.stationary_point
 
-    def counted(mixture, budget, seed):
+    def counted(mixture, options):
         calls.append(mixture)
-        return real(mixture, budget, seed, backend="numpy", substep=0.05)
+        return real(mixture, options)
 
     monkeypatch.setattr(dsmc_points, "stationary_point", counted)
-    monkeypatch.setattr(dsmc_points, "fig1_series",
-                        lambda budget, seed: fig1_series(budget, seed, backend="numpy",
-                                                         substep=0.05))
-    (path,) = dsmc_points.main(tmp_path, log=open(os.devnull, "w"))
+    quiet = open(os.devnull, "w")
+    (path,) = dsmc_points.main(tmp_path, log=quiet)
     assert len(calls) == 2 and path.exists()
-    got = dsmc_points.points(tmp_path, "fig4")
-    assert [p["x"] for p in got] == [p.x for p in chosen] and got[0]["ratio"] > 0
-    assert set(dsmc_points.load(tmp_path)["fig1"]) == {
-        dsmc_points.fig1_label(m, a) for m, a in ((0.5, 0.5), (0.5, 0.8), (10.0, 0.5),
-                                                   (10.0, 0.8))}
-    dsmc_points.main(tmp_path, log=open(os.devnull, "w"))  # everything cached
+    got = dsmc_points.points(tmp_path, fig4)
+    assert [p.coordinates["alpha12"] for p, _ in got] == [0.5, 0.6] and got[0][1]["ratio"] > 0
+    assert len(dsmc_points.series(tmp_path, fig1)) == 4
+    dsmc_points.main(tmp_path, log=quiet)  # everything cached
     assert len(calls) == 2
+    data = json.loads(path.read_text())
+    del data["points"][got[1][0].key]
+    path.write_text(json.dumps(data))
+    dsmc_points.main(tmp_path, log=quiet)  # the missing point only
+    assert len(calls) == 3
+    dsmc_points.update(tmp_path, dataclasses.replace(fig4, dsmc=TINY | {"seed": 2}), "points",
+                       log=quiet)  # other options: both recomputed
+    assert len(calls) == 5

@@ -26,17 +26,19 @@ def _transport(a: str, *leaves: str, kind: str) -> set[str]:
 
 
 EXPECTED = {
-    "fig1": {"mixture", "dsmc"},
+    "fig1": {"mixture", "dsmc", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]"},
     "fig2": {"mixture", "hcs[sonine-3.21]", "a2[sonine-3.21]", "hcs[sonine-3.24]",
              "a2[sonine-3.24]"},
     "fig3": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]",
              "gamma[sonine-3.24]"},
     "fig4": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]", "hcs[maxwellian]",
              "temperature_ratio[maxwellian]"},
-    "fig6": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]"},
+    "fig6a": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]"},
     "fig6b": {"mixture", "hcs[sonine-3.24]", "temperature_ratio[sonine-3.24]"},
-    "ternary_dilute": {"mixture", "hcs[sonine-3.24]", "gamma[sonine-3.24]"},
-    "ternary_dense": {"mixture", "hcs[sonine-3.24]", "gamma[sonine-3.24]"},
+    "ternary_dilute": {"mixture", "hcs[maxwellian]", "gamma[maxwellian]", "hcs[sonine-3.24]",
+                       "gamma[sonine-3.24]"},
+    "ternary_dense": {"mixture", "hcs[maxwellian]", "gamma[maxwellian]", "hcs[sonine-3.24]",
+                      "gamma[sonine-3.24]"},
     "diffusion": _transport("maxwellian", "D[maxwellian]", "DT[maxwellian]", kind="diffusion")
     | {"diffusion[equipartition]", "D[equipartition]", "DT[equipartition]"},
     "tracer": {"mixture", "tracer[maxwellian]", "tracer_D[maxwellian]",

@@ -59,6 +59,10 @@ CASES = {
                "unknown format"),
     "kernels": (GOOD + '[run]\nkernels = "fast"\n', 16, "run.kernels", "must be one of"),
     "figure axis": (GOOD + '[figure]\nx = "beta"\n', 16, "figure.x", "axis name"),
+    "dsmc points axis": (GOOD + '[dsmc]\npoints = { beta = [0.5] }\n', 16,
+                         "dsmc.points.beta", "unknown axis 'beta'"),
+    "dsmc points values": (GOOD + '[dsmc]\npoints = { alpha = [] }\n', 16,
+                           "dsmc.points.alpha", "non-empty list"),
 }
 
 

@@ -1,10 +1,12 @@
 """The review's figures as PNGs: ``python -m granmix_sym.figures`` (``make figures``).
 
-Every public module of this package is one figure (or one data cache) with
-``main(outdir[, full]) -> list[Path]`` writing its files into ``outdir``; :func:`run` calls them
-in order, the DSMC cache (dsmc_points) first so that the theory figures can overlay its symbols.
-Modules: hcs_* (theory of Sec. 4: figs. 2, 3, 4, 6 and the ternaries), dsmc_* (DSMC symbols
-and fig. 1), transport_* (Secs. 6-7). matplotlib, Agg backend.
+Each figure is defined by its scene file (scenes/<name>.toml): mixture, sweep, outputs and the
+DSMC runs of its symbols ([dsmc]). A figure module only draws: ``FIGURES`` maps each PNG it
+writes (file stem) to its scenes, and ``draw(outdir[, full]) -> {stem: matplotlib Figure}``
+draws them from the scenes' results (granmix_sym.scenes.run) and the cached DSMC symbols.
+:func:`run` calls the modules in order, the DSMC cache (dsmc_points, ``main(outdir, full)``)
+first so that the figures can overlay its symbols. Modules: hcs_* (theory of Sec. 4: figs. 2,
+3, 4, 6 and the ternaries), dsmc_fig1 (fig. 1), transport_* (Secs. 6-7). matplotlib, Agg.
 """
 
 from __future__ import annotations
@@ -17,6 +19,14 @@ from pathlib import Path
 
 FIRST = ("dsmc_points",)
 """Modules run before all others (data the figures read)."""
+
+
+def review_figures() -> dict[str, tuple[str, ...]]:
+    """PNG stem -> the scenes it is drawn from, over every figure module."""
+    out: dict[str, tuple[str, ...]] = {}
+    for name in modules():
+        out |= getattr(importlib.import_module(f"{__name__}.{name}"), "FIGURES", {})
+    return out
 
 
 def modules() -> list[str]:
@@ -35,11 +45,21 @@ def run(outdir: str | Path, names: list[str] | None = None, full: bool = False,
     unknown = set(selected) - set(modules())
     if unknown:
         raise ValueError(f"unknown figure modules {sorted(unknown)}; known: {modules()}")
+    from granmix_sym.figures._scene import save
+
     written = []
     for name in selected:
-        main = importlib.import_module(f"{__name__}.{name}").main
-        kwargs = {"full": full} if "full" in inspect.signature(main).parameters else {}
-        paths = main(outdir, **kwargs)
+        module = importlib.import_module(f"{__name__}.{name}")
+        if hasattr(module, "draw"):
+            figures = module.draw(outdir, **_full(module.draw, full))
+            paths = [save(fig, outdir, stem) for stem, fig in figures.items()]
+        else:
+            paths = module.main(outdir, **_full(module.main, full))
         log(f"{name}: " + ", ".join(str(p) for p in paths))
         written += paths
     return written
+
+
+def _full(function: Callable, full: bool) -> dict:
+    """{"full": full} if function takes it, else {}."""
+    return {"full": full} if "full" in inspect.signature(function).parameters else {}

@@ -1,17 +1,17 @@
 """DSMC symbols of the review's figures (Sec. 4), cached in ``<outdir>/dsmc_points.json``.
 
-``main(outdir)`` (re)computes what is missing: the stationary points of figs. 2, 3, 4, 6,
-ternary_dilute and ternary_dense and the fig. 1 time series (mixtures and budgets in
-granmix_sym.dsmc.figdata; QUICK takes about three minutes on two cores, ``full=True`` the review's
-N = 1e6 with five replicas). Each point is written as soon as it is done (atomic rewrite of the
-file), so an interrupted run continues where it stopped. Entries computed with another budget,
-seed or DSMC version are recomputed.
+The runs are those of the figures' scenes (their [dsmc] tables, granmix_sym.dsmc.figdata):
+``main(outdir)`` computes what is missing, the stationary points of every scene with
+``[dsmc] points`` (figs. 2, 3, 4, 6, ternary_dilute, ternary_dense) and the time series of
+fig. 1 (about three minutes on two cores; ``full=True``: the review's N = 1e6 with five
+replicas). Each run is written as soon as it is done (atomic rewrite of the file), so an
+interrupted run continues where it stopped. Entries are keyed by their mixture; those
+computed with other options or another DSMC version are recomputed.
 
 Overlay in a figure module::
 
-    from granmix_sym.figures.dsmc_points import points
-    for p in points(outdir, "fig2_fig3"):   # dicts: "curve", "x", "gamma", "a2", "ratio", ...
-        ax.errorbar(p["x"], p["ratio"], yerr=p["ratio_stderr"], fmt="s")
+    for point, values in points(outdir, scene):   # figdata.Point, dict "gamma", "a2", "ratio"
+        ax.errorbar(point.coordinates["alpha"], values["ratio"], yerr=values["ratio_stderr"])
 
 Command line: ``python -m granmix_sym.figures.dsmc_points [--full] [--outdir figures]``.
 """
@@ -27,30 +27,24 @@ from pathlib import Path
 from typing import TextIO
 
 from granmix_sym.dsmc.figdata import (
-    FIG1_CASES,
-    FULL,
-    QUICK,
-    Budget,
-    fig1_series,
-    figure_points,
+    Point,
+    run_options,
+    run_record,
+    scene_points,
     stationary_point,
+    time_series,
 )
-from granmix_sym.dsmc.simulate import CHECKPOINT_VERSION
+from granmix_sym.figures import _scene
+from granmix_sym.scenes.spec import Scene
 
 FILENAME = "dsmc_points.json"
-SEED = 1
+SERIES_SCENES = ("fig1",)
+"""Scenes whose DSMC runs are drawn as time series (the others' as stationary symbols)."""
 
 
 def cache_path(outdir: str | Path) -> Path:
     """The JSON cache of the DSMC symbols in outdir."""
     return Path(outdir) / FILENAME
-
-
-def _run(budget: Budget, collisions_per_particle: float) -> dict:
-    """What a cached entry was computed with; entries with another "run" are recomputed."""
-    return {"particles": budget.particles, "replicas": budget.replicas,
-            "collisions_per_particle": collisions_per_particle, "seed": SEED,
-            "dsmc_version": CHECKPOINT_VERSION}
 
 
 def _write(path: Path, data: dict) -> None:
@@ -61,64 +55,68 @@ def _write(path: Path, data: dict) -> None:
 
 
 def load(outdir: str | Path) -> dict:
-    """The cache content ({} when absent): "points" {key: point dict}, "fig1" {label: series}
-    and "fig1_run"; every point and fig1_run record the "run" (N, replicas, length, seed,
-    DSMC version) they were computed with."""
+    """The cache content: "points" {mixture key: stationary values} and "series" {mixture key:
+    time series}; every entry records the "mixture" and the "run" it was computed with."""
     path = cache_path(outdir)
-    return json.loads(path.read_text()) if path.exists() else {}
+    stored = json.loads(path.read_text()) if path.exists() else {}
+    return {"points": {}, "series": {}} | stored
 
 
-def points(outdir: str | Path, figure: str) -> list[dict]:
-    """Cached stationary points of one figure ("fig2_fig3", "fig4", "fig6a", "fig6b",
-    "ternary_dilute", "ternary_dense"), in computation order. Each dict holds the mixture
-    ("masses", "diameters", "fractions", "alpha", "phi"), "curve", "x" and the DSMC values
-    "gamma", "a2" (per species), "ratio" (T_1/T_2), "zeta" with their "*_stderr"."""
-    return [p for p in load(outdir).get("points", {}).values() if p["figure"] == figure]
+def _cached(outdir: str | Path, kind: str, scene: Scene) -> list[tuple[Point, dict]]:
+    entries = load(outdir)[kind]
+    return [(p, entries[p.key]) for p in scene_points(scene) if p.key in entries]
 
 
-def fig1_label(mass_ratio: float, alpha: float) -> str:
-    """Key of a fig. 1 curve in the cache."""
-    return f"m1/m2={mass_ratio:g} alpha={alpha:g}"
+def points(outdir: str | Path, scene: Scene) -> list[tuple[Point, dict]]:
+    """The cached stationary values at the DSMC points of ``scene`` (those cached), in the
+    scene's order: dicts with "gamma", "a2" (per species), "ratio" (T_1/T_2), "zeta" and
+    their "*_stderr"."""
+    return _cached(outdir, "points", scene)
 
 
-def update_points(outdir: str | Path, budget: Budget, log: TextIO = sys.stderr) -> Path:
-    """Compute the stationary points missing from the cache (or computed with another run)."""
+def series(outdir: str | Path, scene: Scene) -> list[tuple[Point, dict]]:
+    """The cached time series of the DSMC runs of ``scene``: dicts with "t_over_t0",
+    "collisions_per_particle", "ratio", "ratio_stderr" (lists)."""
+    return _cached(outdir, "series", scene)
+
+
+def _mixture(point: Point) -> dict:
+    m = point.mixture
+    return {"d": m.d, "masses": m.masses.tolist(), "diameters": m.diameters.tolist(),
+            "fractions": m.fractions.tolist(), "alpha": m.alpha.tolist(), "phi": float(m.phi)}
+
+
+def update(outdir: str | Path, scene: Scene, kind: str, full: bool = False,
+           log: TextIO = sys.stderr) -> Path:
+    """Compute the runs of ``scene`` missing from the cache (or computed with other options):
+    kind "points" (stationary values) or "series" (time series)."""
     path = cache_path(outdir)
-    data = {"points": {}, "fig1": {}, "fig1_run": None} | load(outdir)
-    run = _run(budget, budget.collisions_per_particle)
+    data = load(outdir)
+    options = run_options(scene, full)
+    record = run_record(options)
+    todo = [p for p in scene_points(scene) if data[kind].get(p.key, {}).get("run") != record]
     start = time.perf_counter()
-    todo = [p for p in figure_points() if data["points"].get(p.key, {}).get("run") != run]
-    for n, pt in enumerate(todo, 1):
-        values = stationary_point(pt.mixture(), budget, SEED)
-        data["points"][pt.key] = pt.to_dict() | values | {"run": run}
+    for n, point in enumerate(todo, 1):
+        if kind == "points":
+            values = stationary_point(point.mixture, options)
+        else:
+            values = {k: v.tolist() for k, v in time_series(point.mixture, options).items()}
+        data[kind][point.key] = {"mixture": _mixture(point)} | values | {"run": record}
         _write(path, data)
-        log.write(f"dsmc point {n}/{len(todo)} {pt.key}: T1/T2 = {values['ratio']:.4f} "
-                  f"+- {values['ratio_stderr']:.4f} ({time.perf_counter() - start:.0f} s)\n")
-    return path
-
-
-def update_fig1(outdir: str | Path, budget: Budget, log: TextIO = sys.stderr) -> Path:
-    """Compute the fig. 1 series unless cached with the same run."""
-    path = cache_path(outdir)
-    data = {"points": {}, "fig1": {}, "fig1_run": None} | load(outdir)
-    run = _run(budget, budget.fig1_collisions_per_particle)
-    if data["fig1_run"] != run or len(data["fig1"]) != len(FIG1_CASES):
-        start = time.perf_counter()
-        series = fig1_series(budget, SEED)
-        data["fig1"] = {fig1_label(*case): {k: v.tolist() for k, v in s.items()}
-                        for case, s in series.items()}
-        data["fig1_run"] = run
-        _write(path, data)
-        log.write(f"dsmc fig1 series done ({time.perf_counter() - start:.0f} s)\n")
+        log.write(f"dsmc {scene.name} {kind} {n}/{len(todo)} {point.coordinates} "
+                  f"({time.perf_counter() - start:.0f} s)\n")
     return path
 
 
 def main(outdir: str | Path, full: bool = False, log: TextIO = sys.stderr) -> list[Path]:
-    """Bring outdir/dsmc_points.json up to date: all stationary points and the fig. 1 series,
-    with the QUICK budget or (full=True) the review's FULL one."""
-    budget = FULL if full else QUICK
-    update_points(outdir, budget, log)
-    return [update_fig1(outdir, budget, log)]
+    """Bring outdir/dsmc_points.json up to date for every figure scene with DSMC runs."""
+    path = cache_path(outdir)
+    for name in _scene.scene_names():
+        scene = _scene.load_scene(name)
+        kind = "series" if name in SERIES_SCENES else "points"
+        if scene_points(scene) and (kind == "series" or scene.dsmc_points):
+            path = update(outdir, scene, kind, full, log)
+    return [path]
 
 
 if __name__ == "__main__":

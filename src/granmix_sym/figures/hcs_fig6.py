@@ -1,76 +1,58 @@
-"""Figure `fig6` (review Sec. 4.2): T_1/T_2 versus m_1/m_2 (a) and sigma_1/sigma_2 (b).
+"""Figure `fig6` (review Sec. 4.2): T_1/T_2 versus m_1/m_2 (a, scenes/fig6a.toml) and
+sigma_1/sigma_2 (b, scenes/fig6b.toml), for two alphas and two volume fractions.
 
-d = 3, common alpha = 0.95 and 0.8, phi = 0.1 and 0.2. (a) sigma_1/sigma_2 = 1, x_1 = 1/2: here
-chi_11 = chi_22 = chi_12, so the Enskog theory does not depend on phi (one line per alpha).
-(b) m_1 = m_2, x_1 = sigma_2^3/(sigma_1^3 + sigma_2^3) (equal species volume fractions): solid
-phi = 0.1, dashed phi = 0.2. Theory with a2 from Eq. 3.24; DSMC symbols (open phi = 0.1,
-filled phi = 0.2; diamonds alpha = 0.95, squares alpha = 0.8) when cached by dsmc_points.
+(a) sigma_1 = sigma_2, x_1 = 1/2: here chi_11 = chi_22 = chi_12, so the Enskog theory does not
+depend on phi (one line per alpha, that of the first phi). (b) m_1 = m_2, x_1 =
+sigma_2^3/(sigma_1^3 + sigma_2^3): solid first phi, dashed second. Colours and DSMC markers
+(diamonds, squares) per alpha in the scenes' order; DSMC symbols open at the first phi, filled
+at the second, when cached by dsmc_points.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
+from granmix_sym.figures import _scene, dsmc_points
 
-from granmix_sym.figures import _theory
-from granmix_sym.hcs import hcs
-
-ALPHAS = (0.95, 0.8)
-PHIS = (0.1, 0.2)
-MASS_RATIO = np.geomspace(1.0, 20.0, 81)
-DIAMETER_RATIO = np.linspace(1.0, 3.0, 81)
-APPROXIMATION = "sonine-3.24"
-
-
-def data() -> dict[str, dict[tuple[float, float], dict[str, np.ndarray]]]:
-    """{"mass": {(alpha, phi): {"x" (m_1/m_2), "ratio", "converged"}}, "diameter": {...,
-    "x" (sigma_1/sigma_2)}}."""
-    out = {"mass": {}, "diameter": {}}
-    for alpha in ALPHAS:
-        for phi in PHIS:
-            n = MASS_RATIO.size
-            r = hcs(_theory.binary(MASS_RATIO, 1.0, 0.5, np.full(n, alpha), phi), APPROXIMATION)
-            out["mass"][alpha, phi] = {"x": MASS_RATIO, "ratio": r.temperature_ratio(0, 1),
-                                       "converged": r.converged}
-            x1 = 1.0 / (DIAMETER_RATIO**3 + 1.0)
-            r = hcs(_theory.binary(1.0, DIAMETER_RATIO, x1, np.full(n, alpha), phi),
-                    APPROXIMATION)
-            out["diameter"][alpha, phi] = {"x": DIAMETER_RATIO,
-                                           "ratio": r.temperature_ratio(0, 1),
-                                           "converged": r.converged}
-    return out
+FIGURES = {"fig6": ("fig6a", "fig6b")}
+PANELS = (("fig6a", "mass_ratio", r"$m_1/m_2$", True, False),
+          ("fig6b", "size_ratio", r"$\sigma_1/\sigma_2$", False, True))
+"""Scene, x axis, its label, whether x is logarithmic and whether every phi has its own line,
+of panels (a) and (b)."""
+ALPHA_STYLES = (("C0", "D"), ("C3", "s"))
+"""Colour and DSMC marker per alpha, in the scenes' order."""
+PHI_LINES = ("-", "--")
+"""Line style per phi, in the scenes' order."""
 
 
-def main(outdir: str | Path) -> list[Path]:
-    """Write fig6.png into outdir; returns the paths written."""
-    plt = _theory.pyplot()
-    curves = data()
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
-    colors = {0.95: "C0", 0.8: "C3"}
-    markers = {0.95: "D", 0.8: "s"}
-    for alpha in ALPHAS:
-        c = curves["mass"][alpha, PHIS[0]]
-        left.plot(c["x"], c["ratio"], color=colors[alpha], label=rf"$\alpha={alpha:g}$")
-        for phi, ls in zip(PHIS, ("-", "--"), strict=True):
-            c = curves["diameter"][alpha, phi]
-            right.plot(c["x"], c["ratio"], color=colors[alpha], ls=ls,
-                       label=rf"$\alpha={alpha:g}$, $\phi={phi:g}$")
-    for ax, figure in ((left, "fig6a"), (right, "fig6b")):
-        for p in _theory.dsmc(outdir, figure):
-            alpha = p["alpha"]
-            ax.errorbar(p["x"], p["ratio"], yerr=p["ratio_stderr"], fmt=markers[alpha],
-                        color=colors[alpha], mfc="none" if p["phi"] == PHIS[0] else colors[alpha],
-                        ms=5)
-    left.set_xscale("log")
-    left.set_xlabel(r"$m_1/m_2$")
-    left.set_title(r"(a) $\sigma_1/\sigma_2=1$, $x_1=1/2$ (independent of $\phi$)", fontsize=10)
-    right.set_xlabel(r"$\sigma_1/\sigma_2$")
-    right.set_title(r"(b) $m_1=m_2$, $x_1=\sigma_2^3/(\sigma_1^3+\sigma_2^3)$", fontsize=10)
-    for ax in (left, right):
+def draw(outdir: str | Path) -> dict:
+    """Fig. 6 from its two scenes and the cached DSMC symbols in outdir."""
+    plt = _scene.pyplot()
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(10, 3.8))
+    for ax, (name, x, xlabel, logx, every_phi), tag in zip(axes, PANELS, "ab", strict=True):
+        scene = _scene.load_scene(name)
+        result = _scene.theory(scene)
+        (key,) = scene.outputs
+        alphas, phis = result.axes["alpha"], result.axes["phi"]
+        for alpha, (color, marker) in zip(alphas, ALPHA_STYLES, strict=True):
+            lines = list(zip(phis, PHI_LINES, strict=True))[: None if every_phi else 1]
+            for phi, ls in lines:
+                ax.plot(result.axes[x], _scene.along(result, key, x, alpha=alpha, phi=phi),
+                        color=color, ls=ls, label=rf"$\alpha={alpha:g}$"
+                        + (rf", $\phi={phi:g}$" if every_phi else ""),
+                        gid=_scene.gid(f"{name}.{key}", alpha=alpha, phi=phi))
+            for point, values in dsmc_points.points(outdir, scene):
+                c = point.coordinates
+                if c["alpha"] == alpha:
+                    ax.errorbar(c[x], values["ratio"], yerr=values["ratio_stderr"], fmt=marker,
+                                color=color, mfc="none" if c["phi"] == phis[0] else color, ms=5)
+        if logx:
+            ax.set_xscale("log")
+        ax.set_xlabel(xlabel)
         ax.set_ylabel(r"$T_1^{(0)}/T_2^{(0)}$")
+        ax.set_title(f"({tag}) {scene.description}", fontsize=7)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
-    fig.suptitle(r"$d=3$, Eq. (3.24); solid $\phi=0.1$, dashed $\phi=0.2$", fontsize=10)
+    fig.suptitle(r"$d=3$, Eq. (3.24); (b) solid: first $\phi$, dashed: second", fontsize=10)
     fig.tight_layout()
-    return [_theory.save(fig, outdir, "fig6")]
+    return {"fig6": fig}

@@ -1,50 +1,49 @@
-"""Figure `diffusion` (review Sec. 6): D_11, D_12, D_1^T scaled by their elastic values vs alpha.
+"""Figure `diffusion` (review Sec. 6): D_11, D_12, D_1^T scaled by their elastic values vs alpha
+(scenes/diffusion.toml).
 
 d = 3, dilute, sigma_1 = sigma_2, x_1 = 1/2, m_1/m_2 = 0.5 and 4 (the caption's values; the text
 once says 0.5 and 2 but then discusses m_1/m_2 = 4, see docs/transport.md). Solid: HCS
-temperature ratios (Eqs. 6.3-6.6); dashed: energy equipartition (Eqs. 6.7-6.11).
+temperature ratios (Eqs. 6.3-6.6); dashed / dash-dotted: energy equipartition (Eqs. 6.7-6.11).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
+from granmix_sym.figures import _scene
+from granmix_sym.hcs.approximation import MAXWELLIAN
+from granmix_sym.scenes.graph import EQUIPARTITION
 
-from granmix_sym import Mixture, diffusion
-from granmix_sym.figures._theory import pyplot, save
-
-ALPHA = np.linspace(0.3, 1.0, 71)
-MASS_RATIOS = (0.5, 4.0)
-
-
-def curves(mass_ratio: float, equipartition: bool) -> dict[str, np.ndarray]:
-    """D_11(alpha)/D_11(1), D_12(alpha)/D_12(1), D_1^T(alpha)/D_1^T(1) on ALPHA."""
-    a = np.broadcast_to(ALPHA[:, None, None], (ALPHA.size, 2, 2))
-    mix = Mixture([mass_ratio, 1.0], [1.0, 1.0], [0.5, 0.5], a, d=3)
-    r = diffusion(mix, equipartition=equipartition)
-    values = {"D11": r.D[:, 0, 0], "D12": r.D[:, 0, 1], "DT": r.DT[:, 0]}
-    return {k: v / v[-1] for k, v in values.items()}
+FIGURES = {"transport_diffusion": ("diffusion",)}
+PANELS = (("D", (0, 0), r"$D_{11}(\alpha)/D_{11}(1)$"),
+          ("D", (0, 1), r"$D_{12}(\alpha)/D_{12}(1)$"),
+          ("DT", (0,), r"$D_1^T(\alpha)/D_1^T(1)$"))
+"""Output, component and label of each panel."""
+CURVES = (("C0", "--"), ("C3", "-."))
+"""Colour and equipartition line style per mass ratio, in the scene's order."""
 
 
-def main(outdir: str | Path) -> list[Path]:
-    """Write transport_diffusion.png into outdir; returns the paths written."""
-    plt = pyplot()
-
-    labels = {"D11": r"$D_{11}(\alpha)/D_{11}(1)$", "D12": r"$D_{12}(\alpha)/D_{12}(1)$",
-              "DT": r"$D_1^T(\alpha)/D_1^T(1)$"}
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
-    for ratio, color in zip(MASS_RATIOS, ("C0", "C3"), strict=True):
-        full, eq = curves(ratio, False), curves(ratio, True)
-        for ax, key in zip(axes, labels, strict=True):
-            ax.plot(ALPHA, full[key], color=color, label=rf"$m_1/m_2={ratio:g}$")
-            ax.plot(ALPHA, eq[key], color=color, ls="--" if ratio < 1 else "-.",
-                    label=rf"$m_1/m_2={ratio:g}$, equipartition")
-    for ax, key in zip(axes, labels, strict=True):
+def draw(outdir: str | Path) -> dict:
+    """The diffusion figure from its scene."""
+    plt, scene, result = _scene.prepare("diffusion")
+    alpha = result.axes["alpha"]
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(12, 3.8))
+    for ratio, (color, dash) in zip(result.axes["mass_ratio"], CURVES, strict=True):
+        for ax, (name, component, _) in zip(axes, PANELS, strict=True):
+            for approximation, ls, tail in ((MAXWELLIAN, "-", ""),
+                                            (EQUIPARTITION, dash, ", equipartition")):
+                key = f"{name}[{approximation}]"
+                y = _scene.along(result, key, "alpha", mass_ratio=ratio)[(slice(None),
+                                                                          *component)]
+                suffix = "".join(f"_{i + 1}" for i in component)
+                ax.plot(alpha, _scene.relative(result, y, "alpha"), color=color, ls=ls,
+                        label=rf"$m_1/m_2={ratio:g}$" + tail,
+                        gid=_scene.gid(key + suffix, mass_ratio=ratio))
+    for ax, (_, _, label) in zip(axes, PANELS, strict=True):
         ax.set_xlabel(r"$\alpha$")
-        ax.set_ylabel(labels[key])
+        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle(r"dilute binary, $d=3$, $\sigma_1=\sigma_2$, $x_1=1/2$")
+    fig.suptitle(scene.description)
     fig.tight_layout()
-    return [save(fig, outdir, "transport_diffusion")]
+    return {"transport_diffusion": fig}

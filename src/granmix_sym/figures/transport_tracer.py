@@ -1,4 +1,5 @@
-"""Figure `tracer` (review Sec. 6): tracer diffusion D_11(alpha)/D_11(1), Eq. 6.11.1.
+"""Figure `tracer` (review Sec. 6): tracer diffusion D_11(alpha)/D_11(1), Eq. 6.11.1
+(scenes/tracer.toml).
 
 d = 3, dilute, x_1 -> 0, sigma_1/sigma_2 = 2, m_1/m_2 = 8. Solid: HCS temperature ratio; dashed:
 equipartition (gamma_1 = 1 in Eq. 6.11.1). The DSMC symbols of the caption (Ref. GM04) are not
@@ -9,33 +10,35 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
+from granmix_sym.figures import _scene
+from granmix_sym.hcs.approximation import MAXWELLIAN
+from granmix_sym.scenes.graph import EQUIPARTITION
 
-from granmix_sym import Mixture, tracer_diffusion
-from granmix_sym.figures._theory import pyplot, save
-
-ALPHA = np.linspace(0.3, 1.0, 71)
-
-
-def curve(equipartition: bool) -> np.ndarray:
-    """D_11(alpha)/D_11(1) on ALPHA."""
-    a = np.broadcast_to(ALPHA[:, None, None], (ALPHA.size, 2, 2))
-    mix = Mixture([8.0, 1.0], [2.0, 1.0], [0.0, 1.0], a, d=3)
-    d11 = tracer_diffusion(mix, equipartition=equipartition).D[:, 0, 0]
-    return d11 / d11[-1]
+FIGURES = {"transport_tracer": ("tracer",)}
+CURVES = ((MAXWELLIAN, "-", "HCS temperature ratio"), (EQUIPARTITION, "--", "equipartition"))
+"""Approximation, line style and label of each curve."""
 
 
-def main(outdir: str | Path) -> list[Path]:
-    """Write transport_tracer.png into outdir; returns the paths written."""
-    plt = pyplot()
-
+def relative_curves(name: str, output: str, curves: tuple, ylabel: str):
+    """output[approximation](alpha) / its value at [figure] relative_to of scene ``name``
+    (one axis, alpha), one line per (approximation, style, label) of ``curves``."""
+    plt, scene, result = _scene.prepare(name)
+    alpha = result.axes["alpha"]
     fig, ax = plt.subplots(figsize=(5, 3.8))
-    ax.plot(ALPHA, curve(False), "k-", label="HCS temperature ratio")
-    ax.plot(ALPHA, curve(True), "k--", label="equipartition")
+    for approximation, ls, label in curves:
+        key = f"{output}[{approximation}]"
+        ax.plot(alpha, _scene.relative(result, result.data[key], "alpha"), "k", ls=ls,
+                label=label, gid=_scene.gid(key))
     ax.set_xlabel(r"$\alpha$")
-    ax.set_ylabel(r"$D_{11}(\alpha)/D_{11}(1)$")
-    ax.set_title(r"tracer, $d=3$, $\sigma_1/\sigma_2=2$, $m_1/m_2=8$", fontsize=10)
+    ax.set_ylabel(ylabel)
+    ax.set_title(scene.description, fontsize=7)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    return [save(fig, outdir, "transport_tracer")]
+    return fig
+
+
+def draw(outdir: str | Path) -> dict:
+    """The tracer diffusion figure from its scene."""
+    return {"transport_tracer": relative_curves("tracer", "tracer_D", CURVES,
+                                                r"$D_{11}(\alpha)/D_{11}(1)$")}

@@ -1,4 +1,5 @@
-"""Figure `viscosity` (review Sec. 6): shear viscosity eta(alpha)/eta(1), first Sonine.
+"""Figure `viscosity` (review Sec. 6): shear viscosity eta(alpha)/eta(1), first Sonine
+(scenes/viscosity.toml).
 
 d = 3, phi = 0.1, sigma_1 = sigma_2, x_1 = 1/2, m_1/m_2 = 0.5 and 4. Solid: HCS temperature
 ratios; dashed / dash-dotted: equipartition (gamma_i = 1, mixture cooling rate).
@@ -8,36 +9,32 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
+from granmix_sym.figures import _scene
+from granmix_sym.hcs.approximation import MAXWELLIAN
+from granmix_sym.scenes.graph import EQUIPARTITION
 
-from granmix_sym import Mixture, shear_viscosity
-from granmix_sym.figures._theory import pyplot, save
-
-ALPHA = np.linspace(0.3, 1.0, 71)
-MASS_RATIOS = (0.5, 4.0)
-
-
-def curve(mass_ratio: float, equipartition: bool) -> np.ndarray:
-    """eta(alpha)/eta(1) on ALPHA."""
-    a = np.broadcast_to(ALPHA[:, None, None], (ALPHA.size, 2, 2))
-    mix = Mixture([mass_ratio, 1.0], [1.0, 1.0], [0.5, 0.5], a, phi=0.1, d=3)
-    eta = shear_viscosity(mix, equipartition=equipartition).eta
-    return eta / eta[-1]
+FIGURES = {"transport_viscosity": ("viscosity",)}
+CURVES = (("C0", "--"), ("C3", "-."))
+"""Colour and equipartition line style per mass ratio, in the scene's order."""
 
 
-def main(outdir: str | Path) -> list[Path]:
-    """Write transport_viscosity.png into outdir; returns the paths written."""
-    plt = pyplot()
-
+def draw(outdir: str | Path) -> dict:
+    """The shear viscosity figure from its scene."""
+    plt, scene, result = _scene.prepare("viscosity")
+    alpha = result.axes["alpha"]
     fig, ax = plt.subplots(figsize=(5, 3.8))
-    for ratio, color, dash in zip(MASS_RATIOS, ("C0", "C3"), ("--", "-."), strict=True):
-        ax.plot(ALPHA, curve(ratio, False), color=color, label=rf"$m_1/m_2={ratio:g}$")
-        ax.plot(ALPHA, curve(ratio, True), color=color, ls=dash,
-                label=rf"$m_1/m_2={ratio:g}$, equipartition")
+    for ratio, (color, dash) in zip(result.axes["mass_ratio"], CURVES, strict=True):
+        for approximation, ls, tail in ((MAXWELLIAN, "-", ""),
+                                        (EQUIPARTITION, dash, ", equipartition")):
+            key = f"eta[{approximation}]"
+            y = _scene.along(result, key, "alpha", mass_ratio=ratio)
+            ax.plot(alpha, _scene.relative(result, y, "alpha"), color=color, ls=ls,
+                    label=rf"$m_1/m_2={ratio:g}$" + tail,
+                    gid=_scene.gid(key, mass_ratio=ratio))
     ax.set_xlabel(r"$\alpha$")
     ax.set_ylabel(r"$\eta(\alpha)/\eta(1)$")
-    ax.set_title(r"$d=3$, $\phi=0.1$, $\sigma_1=\sigma_2$, $x_1=1/2$", fontsize=10)
+    ax.set_title(scene.description, fontsize=7)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    return [save(fig, outdir, "transport_viscosity")]
+    return {"transport_viscosity": fig}

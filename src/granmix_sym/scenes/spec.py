@@ -5,7 +5,7 @@ from __future__ import annotations
 import difflib
 import re
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +26,7 @@ _AXIS = {"name", "parameter", "values", "range", "logrange", "set"}
 _OUTPUT = {"directory", "formats"}
 _FIGURE = {"x", "quantities", "file", "relative_to", "logx", "title"}
 _DSMC = {"particles", "collisions_per_particle", "replicas", "seed", "substep",
-         "sample_every", "backend"}
+         "sample_every", "backend", "points"}
 _RUN = {"chunk_size", "kernels", "trace_memory"}
 
 
@@ -61,6 +61,8 @@ class Scene:
     kernels: str
     dilute: bool
     trace_memory: bool = True
+    dsmc_points: dict[str, np.ndarray] = field(default_factory=dict)
+    """[dsmc] points: axis name -> the values it takes at the DSMC points of a figure."""
 
     def error(self, message: str, key: KeyPath) -> SceneError:
         """A SceneError at ``key`` of this scene's file."""
@@ -153,14 +155,34 @@ def _scene(doc: dict, text: str, source: str, default_name: str) -> Scene:
         raise SceneError(f"must be one of {', '.join(KERNEL_MODES)}", key=("run", "kernels"))
     dsmc = _get(doc, "dsmc", dict, (), {})
     _check_keys(dsmc, _DSMC, ("dsmc",))
+    points = _dsmc_points(dsmc, sweep)
     return Scene(
         name=name, description=_get(doc, "description", str, (), ""), source=source, text=text,
         base=base, sweep=sweep, outputs=outputs,
         directory=_get(output, "directory", str, ("output",), f"results/{name}"),
-        formats=formats, figure=_figure(doc, sweep, outputs, name), dsmc=dict(dsmc),
+        formats=formats, figure=_figure(doc, sweep, outputs, name),
+        dsmc={k: v for k, v in dsmc.items() if k != "points"},
         chunk_size=chunk_size, kernels=kernels, dilute=dilute,
-        trace_memory=_get(run, "trace_memory", bool, ("run",), True),
+        trace_memory=_get(run, "trace_memory", bool, ("run",), True), dsmc_points=points,
     )
+
+
+def _dsmc_points(dsmc: dict, sweep: Sweep) -> dict[str, np.ndarray]:
+    """[dsmc] points = { AXIS = [values], ... } of a Cartesian sweep (docs/scenes.md)."""
+    table = _get(dsmc, "points", dict, ("dsmc",), {})
+    names = [a.name for a in sweep.axes]
+    if table and sweep.combine != "cartesian":
+        raise SceneError("DSMC points need a cartesian sweep", key=("dsmc", "points"))
+    points = {}
+    for name, values in table.items():
+        key = ("dsmc", "points", name)
+        if name not in names:
+            raise SceneError(f"unknown axis {name!r}; axis names: {', '.join(names)}", key=key)
+        try:
+            points[name] = axis_values({"values": values})
+        except ValueError as error:
+            raise SceneError(str(error), key=key) from None
+    return points
 
 
 def _base_mixture(table: dict) -> BaseMixture:
