@@ -8,6 +8,7 @@ DSMC runs of its symbols); a figure module only draws the scene's results.
 from __future__ import annotations
 
 import dataclasses
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +59,11 @@ def relative(result: SceneResult, y: np.ndarray, x: str) -> np.ndarray:
     """y (along the axis x) divided by its value at x = [figure] relative_to of the scene."""
     k = int(np.flatnonzero(result.axes[x] == result.scene.figure.relative_to)[0])
     return y / y[k]
+
+
+def caption(text: str, width: int = 60) -> str:
+    """text (a scene's description) wrapped to lines of at most width characters."""
+    return "\n".join(textwrap.wrap(text, width))
 
 
 def gid(key: str, **coordinates: float) -> str:

@@ -50,7 +50,7 @@ def draw(outdir: str | Path, full: bool = False) -> dict:
     ax.set_xlim(0.0, T_MAX)
     ax.set_xlabel(r"$t/t_0$")
     ax.set_ylabel(r"$T_1/T_2$")
-    ax.set_title(scene.description, fontsize=7)
+    ax.set_title(_scene.caption(scene.description), fontsize=8)
     ax.legend(fontsize=8, loc="center right")
     ax.grid(alpha=0.3)
     fig.tight_layout()

@@ -35,7 +35,7 @@ def draw(outdir: str | Path) -> dict:
     ax.set_xlim(alpha[0], alpha[-1])
     ax.set_xlabel(r"$\alpha$")
     ax.set_ylabel(r"$T_1^{(0)}/T_2^{(0)}$")
-    ax.set_title(f"{scene.description} ({key})", fontsize=7)
+    ax.set_title(_scene.caption(f"{scene.description} ({key})"), fontsize=8)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

@@ -32,7 +32,7 @@ def draw(outdir: str | Path) -> dict:
     ax.set_xlim(alpha_12[0], alpha_12[-1])
     ax.set_xlabel(r"$\alpha_{12}$")
     ax.set_ylabel(r"$T_1^{(0)}/T_2^{(0)}$")
-    ax.set_title(scene.description, fontsize=7)
+    ax.set_title(_scene.caption(scene.description), fontsize=8)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

@@ -50,7 +50,7 @@ def draw(outdir: str | Path) -> dict:
             ax.set_xscale("log")
         ax.set_xlabel(xlabel)
         ax.set_ylabel(r"$T_1^{(0)}/T_2^{(0)}$")
-        ax.set_title(f"({tag}) {scene.description}", fontsize=7)
+        ax.set_title(_scene.caption(f"({tag}) {scene.description}", 70), fontsize=8)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
     fig.suptitle(r"$d=3$, Eq. (3.24); (b) solid: first $\phi$, dashed: second", fontsize=10)

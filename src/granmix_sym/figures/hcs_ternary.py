@@ -45,7 +45,7 @@ def draw(outdir: str | Path) -> dict:
         ax.set_xlim(alpha[0], alpha[-1])
         ax.set_xlabel(r"$\alpha$")
         ax.set_ylabel(r"$T_i^{(0)}/T$")
-        ax.set_title(scene.description, fontsize=6)
+        ax.set_title(_scene.caption(scene.description), fontsize=8)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         fig.tight_layout()

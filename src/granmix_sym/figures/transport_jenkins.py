@@ -27,7 +27,7 @@ def draw(outdir: str | Path) -> dict:
     ax.set_xscale("log")
     ax.set_xlabel(r"$m_1/m_2$")
     ax.set_ylabel(r"$\varpi_1^*$")
-    ax.set_title(scene.description, fontsize=7)
+    ax.set_title(_scene.caption(scene.description), fontsize=8)
     ax.text(0.02, 0.04, "Jenkins-Mancini (1987) curve not drawn: expression unavailable",
             transform=ax.transAxes, fontsize=7, color="0.4")
     ax.legend(fontsize=8)

@@ -31,7 +31,7 @@ def relative_curves(name: str, output: str, curves: tuple, ylabel: str):
                 label=label, gid=_scene.gid(key))
     ax.set_xlabel(r"$\alpha$")
     ax.set_ylabel(ylabel)
-    ax.set_title(scene.description, fontsize=7)
+    ax.set_title(_scene.caption(scene.description), fontsize=8)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

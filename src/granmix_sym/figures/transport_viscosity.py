@@ -33,7 +33,7 @@ def draw(outdir: str | Path) -> dict:
                     gid=_scene.gid(key, mass_ratio=ratio))
     ax.set_xlabel(r"$\alpha$")
     ax.set_ylabel(r"$\eta(\alpha)/\eta(1)$")
-    ax.set_title(scene.description, fontsize=7)
+    ax.set_title(_scene.caption(scene.description), fontsize=8)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
