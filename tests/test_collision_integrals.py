@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -12,8 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from kernel_checks import compare_kernel_to_mpmath, random_points
 
-from granmix_sym import Mixture
-from granmix_sym.integrals import collision_integrals
+from granmix_sym import Mixture, collision_integrals
 
 KERNELS = {"zeta0": zeta0, "zeta1": zeta1, "Lambda": Lambda, "omega": omega, "xi": xi}
 FIELDS = ("zeta0", "zeta1", "Lambda0", "Lambda1", "omega", "xi")
@@ -127,10 +127,18 @@ def test_bad_gamma_is_rejected():
         collision_integrals(mix, [1.0, 1.0, 1.0])
 
 
-def test_runtime_import_is_free_of_sympy():
-    code = ("import sys, granmix_sym; from granmix_sym.integrals import collision_integrals; "
-            "assert 'sympy' not in sys.modules, 'sympy imported'")
-    subprocess.run([sys.executable, "-c", code], check=True)
+def test_top_level_import_is_free_of_sympy_and_numba():
+    """``from granmix_sym import collision_integrals`` (the foundation issue's name) loads
+    neither SymPy, numba nor SciPy (nor the compiled HCS backend): the runtime import stays
+    at NumPy's cost."""
+    code = ("import json, sys; from granmix_sym import collision_integrals; "
+            "import granmix_sym, granmix_sym.integrals as m; "
+            "print(json.dumps([collision_integrals is m.collision_integrals, "
+            "'collision_integrals' in granmix_sym.__all__, "
+            "sorted(n for n in sys.modules if n.split('.')[0] in ('sympy', 'numba', 'scipy') "
+            "or n == 'granmix_sym.hcs.compiled')]))")
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    assert json.loads(out.stdout) == [True, True, []]
 
 
 def test_chunked_evaluation_is_bit_for_bit():

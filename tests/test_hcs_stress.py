@@ -3,9 +3,10 @@
 The grid (tests/hcs_reference.py) covers alpha in {0, 1e-12, 0.1, ..., 0.99, 1 - 1e-9,
 1 - 1e-15, 1}, mass ratios 1e-6 ... 1e6, diameter ratios 1e-3 ... 1e3, x_1 from 1e-12 to
 1 - 1e-12, phi up to 0.45 (d = 3) and 0.6 (d = 2), d = 2, 3, 4, 5 and s up to 10; `make bench`
-runs all of it, this module a subset (CI budget). Targets: gamma within 1e-12 relative wherever
-the solver converged, gamma - 1 within 1e-9 relative for alpha >= 1 - 1e-9, a2 within 1e-11
-normwise; the Maxwellian and Eq. 3.24 solvers converge everywhere on the grid.
+runs all of it, this module a subset (CI budget). Asserted: the accuracy docs/hcs.md claims for
+the whole grid (gamma within 1.4e-13 relative wherever the solver converged, gamma - 1 within
+7.5e-15 relative for alpha >= 1 - 1e-9, a2 within 2e-12 normwise), with a small margin; the
+Maxwellian and Eq. 3.24 solvers converge everywhere on the grid.
 """
 
 from __future__ import annotations
@@ -21,12 +22,18 @@ def reference():
     return ref.Reference()
 
 
-def _check(rows):
+GAMMA_TOL, GAMMA_MINUS_ONE_TOL, A2_TOL = 2e-13, 1e-14, 3e-12
+"""docs/hcs.md: 1.4e-13, 7.5e-15 and 2e-12 on the whole grid (bench/REPORT.md)."""
+
+
+def _check(rows, approximation):
     assert rows
-    assert max(e["gamma"] for _, e in rows) < 1e-12
+    assert max(e["gamma"] for _, e in rows) < GAMMA_TOL
     near_elastic = [e["gamma-1"] for c, e in rows if c.alpha >= ref.NEAR_ELASTIC]
-    assert max(near_elastic, default=0.0) < 1e-9
-    assert max(e["a2"] for _, e in rows) < 1e-11
+    assert near_elastic, "the subset has no near-elastic case"
+    assert max(near_elastic) < GAMMA_MINUS_ONE_TOL
+    a2 = max(e["a2"] for _, e in rows)
+    assert a2 == 0.0 if approximation == "maxwellian" else a2 < A2_TOL
 
 
 SUBSETS = {
@@ -45,7 +52,7 @@ def test_float64_matches_50_digits(reference, approximation):
     cases = [c for subset in SUBSETS[approximation] for c in subset]
     rows, failures = ref.run_cases(reference, cases, approximation)
     assert not failures
-    _check(rows)
+    _check(rows, approximation)
 
 
 @pytest.mark.slow
@@ -62,4 +69,4 @@ def test_sonine_3_21_matches_50_digits_where_it_has_a_solution(reference):
         maxwellian = hcs(Mixture(case.masses, case.diameters, case.fractions, case.alpha,
                                  case.phi, case.d), "maxwellian")
         assert maxwellian.temperature_ratio(0, 1) > 1e7
-    _check(rows)
+    _check(rows, "sonine-3.21")
