@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import math
 
 import numpy as np
 import pytest
@@ -24,6 +25,20 @@ def _batch(shape, phi: bool, seed: int = 0) -> Mixture:
     return Mixture(rng.uniform(0.2, 5.0, shape + (s,)), rng.uniform(0.5, 2.0, shape + (s,)),
                    rng.dirichlet(np.ones(s), shape), (alpha + np.swapaxes(alpha, -1, -2)) / 2,
                    rng.uniform(0.05, 0.4, shape) if phi else 0.0)
+
+
+def _chunk_sizes(monkeypatch, module, name: str) -> list[int]:
+    """Replace ``module.name``, the per-chunk computation handed to parallel.by_chunks, by a
+    spy; the returned list receives the batch size of every chunk it runs on."""
+    sizes = []
+    original = getattr(module, name)
+
+    def spy(mixture, *args, **kwargs):
+        sizes.append(math.prod(mixture.batch_shape))
+        return original(mixture, *args, **kwargs)
+
+    monkeypatch.setattr(module, name, spy)
+    return sizes
 
 
 def _assert_same(a, b) -> None:
@@ -54,20 +69,29 @@ def test_chunked_transport_equals_one_call_bit_for_bit(monkeypatch, phi):
     mix = _batch((90, 100), phi)
     whole = coefficients._coefficients(mix, "maxwellian", with_diffusion=not phi)
     monkeypatch.setattr(coefficients, "CHUNK", 4500)
+    sizes = _chunk_sizes(monkeypatch, coefficients, "_coefficients")
     chunked = transport_coefficients(mix)
+    assert sizes == [4500, 4500]
     assert chunked.bulk.varpi.shape == (90, 100, 2)
     _assert_same(chunked, whole)
 
 
 def test_each_transport_function_is_chunked(monkeypatch):
     mix, dilute = _batch((9000,), True), _batch((9000,), False)  # chunks of 3000 < 4096
+    per_chunk = {"bulk": "_bulk_viscosity", "shear": "_shear_viscosity",
+                 "diffusion": "_diffusion"}
+    modules = [importlib.import_module(f"granmix_sym.transport.{name}") for name in per_chunk]
+    sizes = [_chunk_sizes(monkeypatch, module, function)
+             for module, function in zip(modules, per_chunk.values(), strict=True)]
     ref = (bulk_viscosity(mix), shear_viscosity(mix), diffusion(dilute))
-    for name in ("bulk", "shear", "diffusion"):
-        module = importlib.import_module(f"granmix_sym.transport.{name}")
+    assert sizes == [[9000]] * 3, "below CHUNK the batch is one call"
+    for module, recorded in zip(modules, sizes, strict=True):
         monkeypatch.setattr(module, "CHUNK", 4000)
+        recorded.clear()
     for got, want in zip((bulk_viscosity(mix), shear_viscosity(mix), diffusion(dilute)), ref,
                          strict=True):
         _assert_same(got, want)
+    assert sizes == [[3000] * 3] * 3
 
 
 def test_join_refuses_chunks_that_disagree():

@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import time
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ from granmix_sym import Mixture
 from granmix_sym.hcs import hcs
 from granmix_sym.scenes import load, parse, run, write
 from granmix_sym.scenes.cli import main
+from granmix_sym.scenes.runner import chunk_ranges
 from granmix_sym.transport.bulk import bulk_viscosity
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
@@ -64,14 +66,21 @@ def test_trace_is_exactly_the_dependency_closure(name):
     scene = load(SCENES / f"{name}.toml")
     if scene.dsmc:
         scene = dataclasses.replace(scene, dsmc=TINY_DSMC)
+    start = time.perf_counter()
     result = run(scene)
+    wall = time.perf_counter() - start
     assert len(result.evaluated) == len(set(result.evaluated)), "a node was computed twice"
     assert set(result.evaluated) == EXPECTED[name]
     assert set(result.skipped).isdisjoint(result.evaluated)
     for key, value in result.data.items():
         assert value.shape[: len(result.shape)] == result.shape, key
         assert np.all(np.isfinite(value)), key
-    assert all(e.seconds >= 0 and e.peak_bytes >= 0 for e in result.trace)
+    # every node ran once per chunk, was timed and its allocations traced (trace_memory is on
+    # by default); the chunks ran one after another in this process
+    chunks = len(chunk_ranges(scene.sweep.size, scene.chunk_size))
+    for entry in result.trace:
+        assert entry.chunks == chunks and entry.seconds > 0 and entry.peak_bytes > 0, entry
+    assert sum(entry.seconds for entry in result.trace) <= wall
 
 
 BINARY = """
