@@ -36,22 +36,36 @@ def _check_d(d) -> int:
     return int(d)
 
 
-def _check_alpha(alpha, s: int) -> np.ndarray:
+def _broadcasts(*shapes: tuple[int, ...]) -> bool:
+    try:
+        np.broadcast_shapes(*shapes)
+    except ValueError:
+        return False
+    return True
+
+
+def _check_alpha(alpha, s: int, batch: tuple[int, ...]) -> np.ndarray:
+    """alpha as (..., s, s) or (..., 1, 1) pair matrices, read by the rule of Mixture; batch is
+    the batch shape of the other parameters."""
     a = np.asarray(alpha, dtype=float)
-    if a.ndim == 0 or (a.ndim >= 1 and a.shape[-2:] != (s, s)):
-        if a.ndim >= 2 and a.shape[-2:] != (s, s):
-            raise ValueError(
-                f"alpha must be a scalar or a symmetric s x s matrix with s={s}, "
-                f"got shape {a.shape}"
-            )
-        if a.ndim == 1:
-            raise ValueError(f"alpha must be a scalar or an s x s matrix, got shape {a.shape}")
-        a = np.broadcast_to(a[..., None, None], a.shape + (s, s))
-    if not np.all(np.isfinite(a)) or np.any(a < 0.0) or np.any(a > 1.0):
+    matrix = a.ndim >= 2 and a.shape[-2:] in ((s, s), (1, 1))
+    pairs = a if matrix else a[..., None, None]
+    per_mixture_axes = max(1, len(batch))
+    if not (matrix or a.ndim <= per_mixture_axes) or not _broadcasts(pairs.shape[:-2], batch):
+        raise ValueError(
+            f"alpha must be a scalar, one value per mixture (an array of at most "
+            f"{per_mixture_axes} axes broadcasting with the batch shape {batch} of the other "
+            f"parameters) or symmetric matrices of shape (..., {s}, {s}) or (..., 1, 1), got "
+            f"shape {a.shape}"
+        )
+    if not np.all(np.isfinite(pairs)) or np.any(pairs < 0.0) or np.any(pairs > 1.0):
         raise ValueError(f"alpha must lie in [0, 1] (coefficients of restitution), got {a}")
-    if not np.array_equal(a, np.swapaxes(a, -1, -2)):
-        raise ValueError("alpha must be symmetric: alpha[i, j] == alpha[j, i]")
-    return a
+    if not np.array_equal(pairs, np.swapaxes(pairs, -1, -2)):
+        hint = (f" (its last two axes are alpha_ij, as they have shape ({s}, {s}); for one "
+                "value per mixture pass alpha[..., None, None])"
+                if batch and _broadcasts(a.shape, batch) else "")
+        raise ValueError("alpha must be symmetric: alpha[i, j] == alpha[j, i]" + hint)
+    return pairs
 
 
 @dataclass(frozen=True)
@@ -63,7 +77,18 @@ class Mixture:
     masses, diameters : (..., s) arrays, > 0 and finite.
     fractions : (..., s) mole fractions x_i = n_i / n, >= 0, summing to 1 within 1e-12.
         A zero entry is the exact tracer limit of that species.
-    alpha : scalar, (s, s) or (..., s, s) symmetric matrix of restitution coefficients in [0, 1].
+    alpha : coefficients of restitution alpha_ij in [0, 1], symmetric in i and j, given as
+        * a scalar: the same value for every pair of every mixture;
+        * one value per mixture: an array of the batch shape, e.g. (N,) with masses (N, s) as
+          a sweep gives it, or any array broadcasting with the batch shape of the other
+          parameters and with at most as many axes (at least one: alpha (N,) with masses (s,)
+          is a sweep of N mixtures of one composition);
+        * the matrices alpha_ij: (..., s, s), batch axes first; (..., 1, 1) is one value per
+          mixture for every pair.
+        Where the shape is ambiguous: an alpha whose last two axes are (s, s) is always read as
+        alpha_ij (alpha of shape (s, s) with masses (s, s, s), a batch of shape (s, s), gives
+        every mixture that matrix); pass alpha[..., None, None] for one value per mixture.
+        Any other shape raises ValueError.
     phi : solid volume/area fraction, scalar or (...), in [0, PHI_MAX[d]); must be 0 when d is
         not 2 or 3.
     d : integer dimension >= 1.
@@ -95,7 +120,6 @@ class Mixture:
         total = x.sum(axis=-1)
         if np.any(np.abs(total - 1.0) > FRACTION_TOL):
             raise ValueError(f"fractions must sum to 1 within {FRACTION_TOL:g}, got sums {total}")
-        a = _check_alpha(alpha, s)
         p = np.asarray(phi, dtype=float)
         if not np.all(np.isfinite(p)) or np.any(p < 0.0):
             raise ValueError(f"phi must be finite and >= 0, got {p}")
@@ -108,11 +132,11 @@ class Mixture:
         elif np.any(p != 0.0):
             raise ValueError(f"phi must be 0 for d={d}: chi_ij is only known for d = 2 and 3")
         try:
-            batch = np.broadcast_shapes(
-                m.shape[:-1], sig.shape[:-1], x.shape[:-1], a.shape[:-2], p.shape
-            )
+            batch = np.broadcast_shapes(m.shape[:-1], sig.shape[:-1], x.shape[:-1], p.shape)
         except ValueError as exc:
             raise ValueError(f"mixture parameters have incompatible batch shapes: {exc}") from None
+        a = _check_alpha(alpha, s, batch)
+        batch = np.broadcast_shapes(batch, a.shape[:-2])
         object.__setattr__(self, "masses", np.broadcast_to(m, batch + (s,)))
         object.__setattr__(self, "diameters", np.broadcast_to(sig, batch + (s,)))
         object.__setattr__(self, "fractions", np.broadcast_to(x, batch + (s,)))

@@ -177,6 +177,13 @@ def _base_mixture(table: dict) -> BaseMixture:
         field = next((f for f in ("fractions", "masses", "diameters", "alpha", "phi", "d")
                       if str(error).startswith(f)), None)
         raise SceneError(str(error), key=(*key, field) if field else key) from None
+    if m.batch_shape:
+        field = next((f for f in arrays if np.ndim(arrays[f]) > 1), "alpha")
+        raise SceneError(f"[mixture] is one mixture (batches come from [[sweep]] axes), got "
+                         f"batch shape {m.batch_shape}: {field} must have "
+                         + ("one value per pair (a scalar or an s x s matrix)"
+                            if field == "alpha" else "one value per species"),
+                         key=(*key, field))
     return BaseMixture(np.array(m.masses), np.array(m.diameters), np.array(m.fractions),
                        np.array(m.alpha), phi, d)
 
