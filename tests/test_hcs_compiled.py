@@ -9,6 +9,7 @@ generated kernel's evaluate_scalar (what the backend compiles) equals its evalua
 from __future__ import annotations
 
 import importlib
+import threading
 
 import granmix_sym.generated as generated
 import hcs_reference as ref
@@ -16,6 +17,7 @@ import numpy as np
 import pytest
 
 from granmix_sym import Mixture, hcs
+from granmix_sym.hcs import solve
 from granmix_sym.hcs.solve import APPROXIMATIONS
 
 pytest.importorskip("numba")
@@ -109,11 +111,24 @@ def test_tracer_and_elastic_elements():
 
 
 def test_threads_split_the_batch_without_changing_results(monkeypatch):
+    """9000 ternaries are two chunks (PAIRS_PER_CHUNK): in this thread with one worker, in
+    pool threads with three, with the same numbers."""
     mix = _random(9000, 3, 3, seed=7)
+    threads_of_chunks = []
+    original = solve._solve_chunk
+
+    def spy(problem, *args):
+        threads_of_chunks.append(threading.get_ident())
+        return original(problem, *args)
+
+    monkeypatch.setattr(solve, "_solve_chunk", spy)
     monkeypatch.setenv("GRANMIX_THREADS", "1")
     one = hcs(mix, "sonine-3.24", backend="compiled")
+    assert threads_of_chunks == [threading.get_ident()] * 2
+    threads_of_chunks.clear()
     monkeypatch.setenv("GRANMIX_THREADS", "3")
     three = hcs(mix, "sonine-3.24", backend="compiled")
+    assert len(threads_of_chunks) == 2 and threading.get_ident() not in threads_of_chunks
     np.testing.assert_array_equal(one.gamma, three.gamma)
     np.testing.assert_array_equal(one.a2, three.a2)
 

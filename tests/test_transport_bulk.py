@@ -14,7 +14,7 @@ import paper_forms as paper
 import pytest
 import sympy as sp
 
-from granmix_sym import Mixture, bulk_viscosity
+from granmix_sym import Mixture, bulk_viscosity, diffusion, shear_viscosity
 from granmix_sym.hcs import hcs
 from granmix_sym.integrals import collision_integrals
 
@@ -244,8 +244,16 @@ def test_dchi_dphi_is_the_derivative_of_chi(dim, phi):
     assert dchi_dphi(Mixture(phi=phi, **base)) == pytest.approx(fd, rel=1e-8)
 
 
-def test_results_carry_the_hcs_convergence_flag():
-    mix = Mixture([2.0, 1.0], [1.0, 1.0], [0.5, 0.5], np.array([0.5, 0.9])[:, None, None]
-                  * np.ones((2, 2)), phi=0.1)
-    b = bulk_viscosity(mix)
-    assert b.converged.shape == (2,) and np.all(b.converged)
+@pytest.mark.parametrize("phi", [0.0, 0.1])
+def test_results_carry_the_hcs_convergence_flag(phi):
+    """Element 1 is a mixture for which Eq. 3.21 has no HCS solution (heavy, nearly tracer
+    species at alpha = 0.1, docs/hcs.md): its coefficients are flagged."""
+    mix = Mixture([[2.0, 1.0], [1e3, 1.0]], [1.0, 1.0], [[0.5, 0.5], [1e-12, 1 - 1e-12]],
+                  [0.5, 0.1], phi=phi)
+    flags = [bulk_viscosity(mix, "sonine-3.21").converged,
+             shear_viscosity(mix, approximation="sonine-3.21").converged]
+    if phi == 0.0:
+        flags.append(diffusion(mix, approximation="sonine-3.21").converged)
+    for flag in flags:
+        np.testing.assert_array_equal(flag, [True, False])
+    np.testing.assert_array_equal(bulk_viscosity(mix).converged, [True, True])
