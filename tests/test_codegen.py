@@ -253,7 +253,7 @@ def test_broadcasting(fixture_tree, name, shapes, expected):
         assert not any(np.shares_memory(value, a) for a in args.values())
         for index in np.ndindex(expected):
             point = module.evaluate(d=3, **{k: v[index] for k, v in full.items()})[out_name]
-            assert point.shape == ()
+            assert point.shape == () and point == value[index], (out_name, index)
             assert value[index] == pytest.approx(float(point), rel=1e-15, abs=0.0)
 
 

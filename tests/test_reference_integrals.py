@@ -130,7 +130,7 @@ def test_sphere_rule(d: int) -> None:
         if sum(powers) <= 2 * n - 1:
             approx = np.sum(weights * np.prod(points ** np.array(powers), axis=-1))
             assert approx == pytest.approx(sphere_monomial(powers), rel=1e-13, abs=1e-13)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="d = 2, 3 only, got d=4"):
         sphere_rule(4, n)
 
 
@@ -384,11 +384,11 @@ def test_general_quadrature_for_directional_integrand(d: int) -> None:
 
 
 def test_argument_checks() -> None:
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="d = 2, 3 only, got d=4"):
         pair_integral(invariant_integrand, 1.0, 1.0, 0.5, 1.0, 4, rotation_invariant=False)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="unknown method 'simpson'"):
         pair_integral(invariant_integrand, 1.0, 1.0, 0.5, 1.0, 3, method="simpson")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="theta_i, theta_j must be positive"):
         pair_integral_nosigma(lambda c1, c2: 1.0, -1.0, 1.0, 3)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="d must be >= 2, got 1"):
         pair_integral_nosigma(lambda c1, c2: 1.0, 1.0, 1.0, 1)
