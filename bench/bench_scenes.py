@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from granmix_sym.codegen import dispatch
+from granmix_sym import specialised
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = """
@@ -76,11 +76,11 @@ def kernel_table(n: int = 200_000) -> list[str]:
     rng = np.random.default_rng(0)
     lines = ["| kernel | d | generic (ms) | specialised (ms) | speed-up |", "|---|---|---|---|---|"]
     total = {2: [0.0, 0.0], 3: [0.0, 0.0]}
-    for name, module in sorted(dispatch.kernel_modules().items()):
+    for name, module in sorted(specialised.kernel_modules().items()):
         args = [rng.uniform(0.2, 2.0, n) for a in module.INPUTS if a != "d"]
         for d in (2, 3):
-            special = module.SPECIALISED[d]
-            generic = _best(module.evaluate_generic, *args, d)
+            special = module.SPECIALISED[d].evaluate
+            generic = _best(module.evaluate, *args, d)
             fast = _best(special, *args)
             total[d][0] += generic
             total[d][1] += fast

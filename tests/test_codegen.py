@@ -19,9 +19,12 @@ import sympy as sp
 from kernel_checks import compare_kernel_to_mpmath, load_module, random_points
 
 from granmix_sym.codegen import render
-from granmix_sym.codegen.__main__ import build_pdf, generate, load_derivation
-from granmix_sym.codegen.manifest import read_manifest, shared_input_hash
+from granmix_sym.codegen.derivations import load_derivation
+from granmix_sym.codegen.generation import generate
+from granmix_sym.codegen.input_hash import PACKAGE_DIR, input_hashes, shared_input_hash
+from granmix_sym.codegen.latex_pdf import build_pdf
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
+from granmix_sym.manifest import read_manifest
 from granmix_sym.symbolic.store import Derivation, Output
 from granmix_sym.symbolic.symbols import d, theta_i
 
@@ -381,6 +384,46 @@ def test_shared_input_hash_sees_every_file(tmp_path):
     assert shared_input_hash({"codegen": tree}, []) != before
 
 
+RUNTIME_MODULES = ("kernels.py", "specialised.py", "config.py", "manifest.py", "parallel.py",
+                   "integrals.py", "hcs/rates.py", "hcs/compiled.py", "transport/_common.py")
+
+
+def test_runtime_edits_change_no_input_hash(tmp_path):
+    """The input hashes of the committed kernels cover the generator only: editing runtime
+    modules changes none of them, editing the generator's template changes all of them."""
+    root = Path(__file__).resolve().parents[1]
+    derivations, generated = root / "derivations", root / "generated"
+    manifest = read_manifest(generated)
+    package = tmp_path / "granmix_sym"
+    shutil.copytree(PACKAGE_DIR, package, ignore=shutil.ignore_patterns("__pycache__"))
+    before = input_hashes(derivations, manifest.specialise, package)
+    assert before == {e.source: e.input_hash for e in manifest.kernels.values()}
+    for rel in RUNTIME_MODULES:
+        with open(package / rel, "a") as f:
+            f.write("# a runtime-only edit\n")
+    assert input_hashes(derivations, manifest.specialise, package) == before
+    template = package / "codegen" / "templates" / "numpy_module.py.j2"
+    template.write_text(template.read_text() + "\n")
+    after = input_hashes(derivations, manifest.specialise, package)
+    assert after.keys() == before.keys() and all(after[k] != before[k] for k in before)
+
+
+def test_runtime_imports_no_generator_module():
+    """The runtime (hcs, transport, scenes, kernels) never imports codegen/ or symbolic/."""
+    code = textwrap.dedent("""
+        import sys
+        import granmix_sym, granmix_sym.kernels, granmix_sym.scenes, granmix_sym.specialised
+        from granmix_sym import Mixture, hcs, shear_viscosity
+        mix = Mixture(masses=[2, 1], diameters=[1, 1], fractions=[0.5, 0.5], alpha=0.8, phi=0.1)
+        shear_viscosity(mix, approximation="sonine-3.24")
+        generator = ("granmix_sym.codegen", "granmix_sym.symbolic")
+        bad = [m for m in sys.modules if m.startswith(generator)]
+        assert not bad and "sympy" not in sys.modules, bad
+    """)
+    run = run_python(code)
+    assert run.returncode == 0, run.stderr
+
+
 # ------------------------------------------------------------------------------- LaTeX
 
 
@@ -476,7 +519,7 @@ def test_cached_run_regenerates_nothing_and_skips_sympy(fresh_tree):
     before = tree_bytes(out)
     code = textwrap.dedent(f"""
         import sys
-        from granmix_sym.codegen.__main__ import generate
+        from granmix_sym.codegen.generation import generate
         report = generate({str(derivations)!r}, {str(out)!r})
         assert report.generated == () and report.removed == (), report
         assert [k.status for k in report.kernels] == ["cached"] * 3, report

@@ -10,7 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from granmix_sym.codegen.__main__ import check, generate, repo_root
+from granmix_sym.codegen.derivations import repo_root
+from granmix_sym.codegen.drift import check
+from granmix_sym.codegen.generation import generate
 
 DERIVATION = textwrap.dedent("""
     import sympy as sp

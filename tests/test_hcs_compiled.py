@@ -152,8 +152,7 @@ def test_evaluate_scalar_equals_evaluate(module):
     rng = np.random.default_rng(3)
     for _ in range(5):
         args = [3.0 if name == "d" else float(rng.uniform(0.2, 2.0)) for name in module.INPUTS]
-        generic = getattr(module, "evaluate_generic", module.evaluate)
-        arrays = generic(*args)
+        arrays = module.evaluate(*args)
         point = module.evaluate_scalar(*args)
         assert len(point) == len(module.OUTPUTS)
         for name, value in zip(module.OUTPUTS, point, strict=True):

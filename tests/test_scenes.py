@@ -171,22 +171,18 @@ def test_dilute_scene_uses_exact_dilute_values_without_transfer_terms():
 @pytest.fixture()
 def kernel_calls(monkeypatch):
     """Names of the generated kernels evaluated while the test runs."""
-    from granmix_sym.codegen.dispatch import kernel_modules
+    from granmix_sym.specialised import kernel_modules
 
     calls: set[str] = set()
     for name, module in kernel_modules().items():
-        for attr in ("evaluate", "evaluate_generic"):
-            original = getattr(module, attr)
+        for target in (module, *module.SPECIALISED.values()):
+            original = target.evaluate
 
             def spy(*args, _original=original, _name=name):
                 calls.add(_name)
                 return _original(*args)
 
-            monkeypatch.setattr(module, attr, spy)
-        table = dict(module.SPECIALISED)
-        for d, kernel in table.items():
-            monkeypatch.setitem(module.SPECIALISED, d,
-                                lambda *a, _k=kernel, _n=name: (calls.add(_n), _k(*a))[1])
+            monkeypatch.setattr(target, "evaluate", spy)
     return calls
 
 

@@ -1,5 +1,7 @@
-"""Kernels specialised to d: agreement with the generic-d kernels to 1e-14, run-time dispatch,
-on-demand generation into the content-hashed cache, and the runner's --specialise option.
+"""Kernels specialised to d: agreement with the generic-d kernels to 1e-14, their selection by
+the RuntimeConfig, on-demand generation into the content-hashed cache and the runtime's
+registry, threads running several d and configurations at once, and the runner's
+--specialise option.
 
 Agreement is measured relative to each output's rounding scale: the same generated code
 evaluated with every sum replaced by the sum of the absolute values of its terms (a running
@@ -17,20 +19,24 @@ import os
 import subprocess
 import sys
 import textwrap
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
 
-from granmix_sym import Mixture
-from granmix_sym.codegen import dispatch
-from granmix_sym.codegen.__main__ import check, generate
-from granmix_sym.codegen.manifest import read_manifest
+from granmix_sym import Mixture, RuntimeConfig, kernels, specialised
+from granmix_sym.codegen.drift import check
+from granmix_sym.codegen.generation import generate
+from granmix_sym.hcs import hcs
 from granmix_sym.integrals import collision_integrals
+from granmix_sym.manifest import read_manifest
+from granmix_sym.transport import shear_viscosity
 
 RTOL = 1e-14
 RANGES = {"theta_i": (0.2, 5.0), "theta_j": (0.2, 5.0), "mu_ji": (0.0, 1.0),
           "alpha_ij": (0.0, 1.0), "q_ij": (0.0, 2.0), "eps_ij": (0.0, 2.0)}
-KERNELS = sorted(dispatch.kernel_modules())
+KERNELS = sorted(specialised.kernel_modules())
+GENERIC = RuntimeConfig(kernels="generic")
 
 
 class _AbsoluteForm(ast.NodeTransformer):
@@ -110,9 +116,9 @@ def scaled_difference(module, d: int, args: list[np.ndarray]) -> dict[str, float
     """max over points of |specialised - generic| / rounding scale, per output."""
     special = importlib.import_module(f"{module.__package__}.{module.__name__.split('.')[-1]}"
                                       f"_d{d}")
-    generic = module.evaluate_generic(*args, d)
+    generic = module.evaluate(*args, d)
     fast = special.evaluate(*args)
-    scale_g = rounding_scale(module, "evaluate_generic")(*args, d)
+    scale_g = rounding_scale(module, "evaluate")(*args, d)
     scale_s = rounding_scale(special, "evaluate")(*args)
     out = {}
     for name, value in generic.items():
@@ -127,13 +133,13 @@ def scaled_difference(module, d: int, args: list[np.ndarray]) -> dict[str, float
 @pytest.mark.parametrize("d", [2, 3])
 @pytest.mark.parametrize("name", KERNELS)
 def test_specialised_kernels_agree_with_generic_to_1e_14(name, d):
-    module = dispatch.kernel_modules()[name]
+    module = specialised.kernel_modules()[name]
     worst = scaled_difference(module, d, points(module, 20000, seed=d))
     assert max(worst.values()) <= RTOL, worst
 
 
 def test_agreement_check_can_fail(monkeypatch):
-    module = dispatch.kernel_modules()["zeta0"]
+    module = specialised.kernel_modules()["zeta0"]
     special = importlib.import_module("granmix_sym.generated.zeta0_d3")
     exact = special.evaluate
     monkeypatch.setattr(special, "evaluate",
@@ -141,72 +147,139 @@ def test_agreement_check_can_fail(monkeypatch):
     assert max(scaled_difference(module, 3, points(module, 100, seed=1)).values()) > RTOL
 
 
-def test_evaluate_dispatches_on_d_and_generic_kernels_switches_off():
+def test_config_selects_the_kernel_and_generated_modules_stay_pure(registry):
     from granmix_sym.generated import Lambda, Lambda_d3
 
     args = points(Lambda, 50, seed=4)
     fast = Lambda_d3.evaluate(*args)
     for d in (3, 3.0, np.int64(3)):
-        assert all(np.array_equal(Lambda.evaluate(*args, d)[k], fast[k]) for k in fast)
-    with dispatch.generic_kernels():
-        assert dispatch.specialised_dims()["Lambda"] == ()
-        generic = Lambda.evaluate(*args, 3)
-    assert all(np.array_equal(generic[k], Lambda.evaluate_generic(*args, 3)[k]) for k in fast)
-    assert dispatch.specialised_dims()["Lambda"] == (2, 3)
-    assert Lambda.evaluate(*args, 4)["Lambda0_pair"].shape == (50,)
+        assert kernels.select(Lambda, (*args, d))[0] is Lambda_d3
+        assert all(np.array_equal(kernels.call(Lambda, *args, d)[k], fast[k]) for k in fast)
+    assert kernels.select(Lambda, (*args, 3), GENERIC)[0] is Lambda
+    generic = kernels.call(Lambda, *args, 3, config=GENERIC)
+    assert all(np.array_equal(generic[k], Lambda.evaluate(*args, 3)[k]) for k in fast)
+    # two code paths: not the same bits, the same numbers to rounding
+    assert not all(np.array_equal(generic[k], fast[k]) for k in fast)
+    for k in fast:
+        np.testing.assert_allclose(generic[k], fast[k], rtol=1e-12, atol=1e-14)
+    assert kernels.select(Lambda, (*args, 4))[0] is Lambda  # none for d = 4 registered
+    with pytest.raises(TypeError):
+        Lambda.SPECIALISED[4] = Lambda_d3
+    assert dict(Lambda.SPECIALISED) == {2: importlib.import_module(
+        "granmix_sym.generated.Lambda_d2"), 3: Lambda_d3}
 
 
-@pytest.mark.parametrize("d", [2, 3])
-def test_runtime_results_equal_with_specialised_and_generic_kernels(d):
-    """HCS solutions (all approximations) and the well-conditioned collision integrals
-    (positive sums; Lambda sums over partners can cancel, see the module docstring)."""
-    from granmix_sym.hcs import hcs
-
+def _mixtures(d: int, n: int = 400) -> tuple[Mixture, np.ndarray]:
     rng = np.random.default_rng(d)
-    n = 400
     masses = np.exp(rng.uniform(-2, 2, (n, 3)))
     x = rng.dirichlet(np.ones(3), n)
     x[:, 2] = 1.0 - x[:, 0] - x[:, 1]
     mixture = Mixture(masses, np.exp(rng.uniform(-1, 1, (n, 3))), x,
-                      rng.uniform(0.5, 1.0, n)[:, None, None] * np.ones((3, 3)), 0.1, d)
+                      rng.uniform(0.5, 1.0, n)[:, None, None] * np.ones((3, 3)),
+                      0.1 if d in (2, 3) else 0.0, d)  # chi_ij is known for d = 2, 3 only
     gamma = np.exp(rng.uniform(-0.3, 0.3, (n, 3)))
     gamma /= np.sum(x * gamma, axis=-1, keepdims=True)
+    return mixture, gamma
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_runtime_results_equal_with_specialised_and_generic_kernels(d, monkeypatch):
+    """HCS solutions (all approximations), the well-conditioned collision integrals
+    (positive sums; Lambda sums over partners can cancel, see the module docstring) and the
+    shear viscosity, with the specialised and the generic kernels: each configuration runs
+    its own code (counted calls of the d-specialised modules) and they agree to 1e-14."""
+    n = 400
+    mixture, gamma = _mixtures(d, n)
+    calls = {"special": 0}
+    for name in ("zeta0", "hcs_maxwell"):
+        module = importlib.import_module(f"granmix_sym.generated.{name}_d{d}")
+        original = module.evaluate
+
+        def spy(*args, _original=original):
+            calls["special"] += 1
+            return _original(*args)
+
+        monkeypatch.setattr(module, "evaluate", spy)
     fast = collision_integrals(mixture, gamma)
-    with dispatch.generic_kernels():
-        slow = collision_integrals(mixture, gamma)
+    assert calls["special"] == 1
+    slow = collision_integrals(mixture, gamma, config=GENERIC)
     pairs = [(getattr(fast, f), getattr(slow, f)) for f in ("zeta0", "zeta1", "omega", "xi")]
     for approximation in ("maxwellian", "sonine-3.21", "sonine-3.24"):
-        solved = hcs(mixture, approximation)
-        with dispatch.generic_kernels():
-            reference = hcs(mixture, approximation)
+        calls["special"] = 0
+        reference = hcs(mixture, approximation, config=GENERIC)
+        assert calls["special"] == 0
+        solved = hcs(mixture, approximation, backend="numpy")
+        assert calls["special"] > 0
         assert np.all(solved.converged) and np.all(reference.converged)
         pairs += [(solved.gamma, reference.gamma), (solved.zeta, reference.zeta)]
+    pairs.append((shear_viscosity(mixture).eta, shear_viscosity(mixture, config=GENERIC).eta))
     for a, b in pairs:
         size = np.max(np.abs(b).reshape(n, -1), axis=1)
         error = np.max(np.abs(a - b).reshape(n, -1), axis=1) / size
         assert np.max(error) <= RTOL, np.max(error)
 
 
-def test_on_demand_kernels_are_generated_cached_and_reloaded(tmp_path, monkeypatch):
-    monkeypatch.setenv("GRANMIX_CACHE_DIR", str(tmp_path))
-    modules = dispatch.kernel_modules()
-    for name in ("xi", "nu_D"):
-        monkeypatch.setitem(modules[name].__dict__, "SPECIALISED", dict(modules[name].SPECIALISED))
-    assert dispatch.ensure_specialised(4, names=["xi", "nu_D"]) == ["xi", "nu_D"]
+@pytest.fixture()
+def registry(monkeypatch):
+    """A fresh registry of kernels generated on demand for the test (restored after it)."""
+    fresh = specialised.Registry()
+    monkeypatch.setattr(specialised, "REGISTRY", fresh)
+    return fresh
+
+
+def _results(d: int, config: RuntimeConfig) -> list[np.ndarray]:
+    mixture, gamma = _mixtures(d, 300)
+    integrals = collision_integrals(mixture, gamma, config=config)
+    state = hcs(mixture, "sonine-3.24", config=config)
+    shear = shear_viscosity(mixture, approximation="sonine-3.24", config=config)
+    return [integrals.zeta0, integrals.zeta1, integrals.Lambda1, integrals.omega,
+            state.gamma, state.a2, state.zeta, shear.eta, shear.eta_species]
+
+
+def test_threads_running_d_2_3_4_and_both_kernel_modes_equal_serial_runs(tmp_path, registry):
+    """Kernels for d = 4 generated on demand into the registry; then collision_integrals, hcs
+    and shear_viscosity for d = 2, 3, 4, with specialised and generic kernels, run all at
+    once in threads (each twice) and give bit for bit the numbers of serial runs."""
+    config = RuntimeConfig(cache_dir=tmp_path, backend="numpy")
+    generated = specialised.ensure_specialised(4, config=config)
+    assert sorted(generated) == KERNELS
+    from granmix_sym.generated import zeta0
+
+    assert kernels.select(zeta0, (1.0, 1.0, 0.5, 0.9, 4), config)[0] is registry.get("zeta0", 4)
+    runs = [(d, c) for d in (2, 3, 4) for c in (config, config.replace(kernels="generic"))]
+    serial = [_results(d, c) for d, c in runs]
+    for d in (2, 3, 4):  # the two modes differ in their bits: a mix-up would be seen
+        a, b = serial[2 * (d - 2)], serial[2 * (d - 2) + 1]
+        assert not all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    with ThreadPoolExecutor(6) as pool:
+        concurrent = list(pool.map(lambda run: _results(*run), runs * 2))
+    for want, got in zip(serial * 2, concurrent, strict=True):
+        for x, y in zip(want, got, strict=True):
+            np.testing.assert_array_equal(x, y)
+
+
+def test_on_demand_kernels_are_generated_cached_and_reloaded(tmp_path, registry):
+    config = RuntimeConfig(cache_dir=tmp_path)
+    modules = specialised.kernel_modules()
+    assert specialised.ensure_specialised(4, names=["xi", "nu_D"], config=config) == ["xi",
+                                                                                       "nu_D"]
+    assert registry.dims("xi") == (4,) and specialised.specialised_dims()["xi"] == (2, 3, 4)
     for name in ("xi", "nu_D"):
         module = modules[name]
-        assert 4 in module.SPECIALISED
+        assert 4 not in module.SPECIALISED
         args = points(module, 2000, seed=5)
-        fast, slow = module.evaluate(*args, 4), module.evaluate_generic(*args, 4)
+        chosen, _ = kernels.select(module, (*args, 4))
+        assert chosen is registry.get(name, 4) and chosen is not None
+        fast, slow = kernels.call(module, *args, 4), module.evaluate(*args, 4)
         for key in fast:
             assert np.max(np.abs(fast[key] - slow[key]) / np.abs(slow[key])) <= RTOL
     files = sorted(p.name for p in (tmp_path / "kernels").iterdir())
     assert [f.split("-")[0] for f in files] == ["nu_D_d4", "xi_d4"]
-    assert dispatch.ensure_specialised(4, names=["xi"]) == []
+    assert specialised.ensure_specialised(4, names=["xi"], config=config) == []
     code = textwrap.dedent("""
         import sys
-        from granmix_sym.codegen import dispatch
-        print(sorted(dispatch.load_cached(4)), "sympy" in sys.modules)
+        from granmix_sym import specialised
+        print(sorted(specialised.load_cached(4)), "sympy" in sys.modules)
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env={**os.environ, "GRANMIX_CACHE_DIR": str(tmp_path)})
@@ -214,19 +287,18 @@ def test_on_demand_kernels_are_generated_cached_and_reloaded(tmp_path, monkeypat
 
 
 def test_cache_key_covers_the_kernel_inputs_and_d():
-    entries = dispatch._entries()
+    entries = specialised._entries()
     zeta0 = entries["zeta0"]
     changed = type(zeta0)(**{**zeta0.__dict__, "input_hash": "0" * 64})
-    keys = {dispatch.cache_key(zeta0, 4), dispatch.cache_key(zeta0, 5),
-            dispatch.cache_key(changed, 4)}
+    keys = {specialised.cache_key(zeta0, 4), specialised.cache_key(zeta0, 5),
+            specialised.cache_key(changed, 4)}
     assert len(keys) == 3
 
 
-def test_missing_sympy_is_a_clear_error(monkeypatch, tmp_path):
-    monkeypatch.setenv("GRANMIX_CACHE_DIR", str(tmp_path))
+def test_missing_sympy_is_a_clear_error(monkeypatch, tmp_path, registry):
     monkeypatch.setitem(sys.modules, "sympy", None)
-    with pytest.raises(dispatch.SpecialisationUnavailable, match="'derive' extra"):
-        dispatch.ensure_specialised(7, names=["xi"])
+    with pytest.raises(specialised.SpecialisationUnavailable, match="'derive' extra"):
+        specialised.ensure_specialised(7, names=["xi"], config=RuntimeConfig(cache_dir=tmp_path))
 
 
 FIXTURE = textwrap.dedent("""
@@ -258,9 +330,10 @@ def test_runner_specialise_option_is_recorded_checked_and_removable(tmp_path, mo
     monkeypatch.syspath_prepend(str(tmp_path / "pkg"))
     kern = importlib.import_module("fixture_generated.kern")
     assert kern.SPECIALISED.keys() == {2, 3}
-    value = kern.evaluate(np.array([1.7]), np.array([0.4]), 3)["value"]
-    assert value == pytest.approx(kern.evaluate_generic(np.array([1.7]), np.array([0.4]), 3)
-                                  ["value"], rel=1e-15)
+    assert kernels.select(kern, (np.array([1.7]), np.array([0.4]), 3))[0] is kern.SPECIALISED[3]
+    value = kernels.call(kern, np.array([1.7]), np.array([0.4]), 3)["value"]
+    assert value == pytest.approx(kern.evaluate(np.array([1.7]), np.array([0.4]), 3)["value"],
+                                  rel=1e-15)
     assert "theta_i*np.sqrt(theta_i)" in (package / "kern_d3.py").read_text()
     assert "math.gamma" not in (package / "kern_d3.py").read_text()
     report = generate(derivations, package, specialise=[])

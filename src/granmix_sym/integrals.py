@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.generated import Lambda as _Lambda
 from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import xi as _xi
@@ -89,19 +90,21 @@ class CollisionIntegrals:
     xi: np.ndarray
 
 
-def collision_integrals(mixture: Mixture, gamma) -> CollisionIntegrals:
+def collision_integrals(mixture: Mixture, gamma, *,
+                        config: RuntimeConfig | None = None) -> CollisionIntegrals:
     """All Maxwellian and first-Sonine collision integrals at temperature ratios gamma_i = T_i/T.
 
     gamma has shape (..., s), > 0, with sum_i x_i gamma_i = 1 (Eq. 2.9). chi_ij is included
     as in Eqs. 3.13 and 3.19; frequencies are in units of nu = n sigma_bar^(d-1) v_th.
+    config: the runtime configuration (granmix_sym.config; None: the default).
     """
     g = mixture.check_gamma(gamma)
     p = pair_args(mixture, mixture.theta(g))
-    z0 = evaluate(_zeta0, *p.args())
-    z1 = evaluate(_zeta1, *p.args())
-    lam = evaluate(_Lambda, *p.args())
-    om = evaluate(_omega, *p.args())
-    xi = evaluate(_xi, *p.args())
+    z0 = evaluate(_zeta0, *p.args(), config=config)
+    z1 = evaluate(_zeta1, *p.args(), config=config)
+    lam = evaluate(_Lambda, *p.args(), config=config)
+    om = evaluate(_omega, *p.args(), config=config)
+    xi = evaluate(_xi, *p.args(), config=config)
     ratio = g[..., :, None] / g[..., None, :]
     return CollisionIntegrals(
         zeta0=np.sum(p.weight * z0["zeta0_pair"], axis=-1),

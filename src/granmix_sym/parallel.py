@@ -1,40 +1,41 @@
 """Threads for batched work: how many, and batches split into chunks and joined again.
 
 NumPy releases the GIL inside its array loops and the compiled HCS backend releases it for
-its whole element loop, so chunks of one batch can run in parallel threads.
+its whole element loop, so chunks of one batch can run in parallel threads. How many threads
+and how large the chunks are comes from the RuntimeConfig passed in (granmix_sym.config).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.mixture import Mixture
 
 T = TypeVar("T")
 
 
-def threads() -> int:
-    """Worker threads for a batch: $GRANMIX_THREADS, else the CPUs this process may use."""
-    value = os.environ.get("GRANMIX_THREADS")
-    if value:
-        if not value.isdigit() or int(value) < 1:
-            raise ValueError(f"GRANMIX_THREADS must be a positive integer, got {value!r}")
-        return int(value)
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+def threads(config: RuntimeConfig | None = None) -> int:
+    """Worker threads for a batch: config.threads (default: $GRANMIX_THREADS, else the CPUs
+    this process may use)."""
+    return resolve(config).threads
 
 
-def by_chunks(mixture: Mixture, compute: Callable[[Mixture], T], chunk: int) -> T:
-    """compute(mixture) evaluated on equal chunks of at most ``chunk`` elements of the
-    flattened batch, in threads(), and joined: arrays of the result (also inside nested
-    dataclasses) get the batch shape back. For element-wise computations the result is that
-    of one call, bit for bit; the temporaries of a chunk stay in the CPU caches."""
+def by_chunks(mixture: Mixture, compute: Callable[[Mixture], T],
+              config: RuntimeConfig | None = None, chunk: int | None = None) -> T:
+    """compute(mixture) evaluated on equal chunks of at most ``chunk`` (default:
+    config.transport_chunk) elements of the flattened batch, in config.threads threads, and
+    joined: arrays of the result (also inside nested dataclasses) get the batch shape back.
+    For element-wise computations the result is that of one call, bit for bit; the
+    temporaries of a chunk stay in the CPU caches."""
+    config = resolve(config)
+    chunk = config.transport_chunk if chunk is None else chunk
     batch = mixture.batch_shape
     n = math.prod(batch)
     if n <= chunk:
@@ -42,7 +43,7 @@ def by_chunks(mixture: Mixture, compute: Callable[[Mixture], T], chunk: int) -> 
     parts = -(-n // chunk)
     bounds = np.linspace(0, n, parts + 1).astype(int)
     pieces = [mixture.rows(lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
-    with ThreadPoolExecutor(min(threads(), parts)) as pool:
+    with ThreadPoolExecutor(min(config.threads, parts)) as pool:
         results = list(pool.map(compute, pieces))
     return _join(results, batch)
 

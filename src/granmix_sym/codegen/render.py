@@ -22,17 +22,17 @@ import jinja2
 import sympy as sp
 
 from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
-from granmix_sym.codegen.manifest import GENERATOR_VERSION, sha256_bytes
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
 from granmix_sym.codegen.specialise import specialised_name
+from granmix_sym.manifest import GENERATOR_VERSION, sha256_bytes
 from granmix_sym.symbolic.store import Derivation
 
 RESERVED_KERNEL_NAMES = frozenset({"granmix"})
 """Kernel names taken by the runner's own files (latex/granmix.tex)."""
 
 _RESERVED_INPUT_NAMES = frozenset(
-    {"np", "math", "shape", "evaluate", "evaluate_generic", "evaluate_scalar", "INPUTS",
-     "OUTPUTS", "SPECIALISED"}
+    {"np", "math", "shape", "evaluate", "evaluate_scalar", "INPUTS", "OUTPUTS", "SPECIALISED",
+     "MappingProxyType"}
 )
 
 PACKAGE_INIT = '''"""Generated kernels (do not edit: regenerate with `make`)."""
@@ -167,8 +167,8 @@ def numpy_source(
     source, input_hash: recorded in the header (the runner passes the derivation module's path
     relative to the repository root and the kernel's input hash).
     plan: a precomputed :func:`plan_kernel` result (computed here when omitted).
-    specialised: dimensions with a sibling module <name>_d<d> (codegen/specialise.py); the
-    module's ``evaluate`` then calls that kernel for those d and ``evaluate_generic`` otherwise.
+    specialised: dimensions with a sibling module <name>_d<d> (codegen/specialise.py), listed
+    in the module's read-only table SPECIALISED (its ``evaluate`` stays the generic-d form).
     """
     plan = plan or plan_kernel(derivation)
     scalar_printer, array_printer = ScalarPrinter(), ArrayPrinter()

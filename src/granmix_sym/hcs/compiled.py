@@ -8,13 +8,20 @@ same merit function, step cap, Armijo backtracking, stopping tests and statuses 
 Results agree with the NumPy path to rounding (tests/test_hcs_compiled.py), not bit for bit:
 the floating-point operations are the same but their grouping differs in places.
 
-Threads: the element loop releases the GIL; hcs() runs its chunks in parallel.threads()
+Threads: the element loop releases the GIL; hcs() runs its chunks in RuntimeConfig.threads
 Python threads (``GRANMIX_THREADS``, default: the CPUs available), so that the NumPy set-up and
 finishing of one chunk overlaps the compiled loop of another.
+
+Kernels: the pre-generated kernels specialised to d = 2 and 3 and the generic-d kernel for any
+other d, whatever RuntimeConfig.kernels says; kernels generated on demand (granmix_sym.
+specialised) do not reach this backend (its kernels are compiled into the solver when this
+module is imported).
 
 Caching: numba caches the compiled code on disk, but keys it on this file only; the generated
 kernels it inlines are keyed in by compiling under a cache directory named after their
 source (:func:`_kernel_key`), so regenerated kernels are never served stale machine code. The
+directory is numba's NUMBA_CACHE_DIR, else numba/ in the default cache directory (config.py:
+GRANMIX_CACHE_DIR, read once, when this module is imported). The
 first use after installing or regenerating compiles for about a minute per approximation.
 """
 
@@ -27,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from granmix_sym.codegen.dispatch import cache_dir
+from granmix_sym.config import default_cache_dir
 from granmix_sym.generated import (
     hcs_maxwell,
     hcs_maxwell_d2,
@@ -105,7 +112,7 @@ def solve(problem: Problem, approximation: str, max_iterations: int,
 
 if AVAILABLE:
     _previous_cache_dir = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = str(Path(numba.config.CACHE_DIR or cache_dir()) / "numba"
+    numba.config.CACHE_DIR = str(Path(numba.config.CACHE_DIR or default_cache_dir()) / "numba"
                                  / _kernel_key())
     try:
         _options = {"cache": True, "nogil": True, "error_model": "numpy"}

@@ -21,9 +21,11 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.generated import hcs_maxwell, hcs_sonine
 from granmix_sym.hcs.linalg import inverse, matmul, matvec
 from granmix_sym.hcs.problem import Problem, cross_pairs
+from granmix_sym.kernels import call
 
 SONINE_VARIANTS = ("3.21", "3.24")
 DEGREE = {"zeta0": -0.5, "rhs_ratio": 0.0, "sonine_self": -0.5, "sonine_partner": -0.5,
@@ -108,19 +110,21 @@ def _positive(weight: np.ndarray) -> np.ndarray:
 class MaxwellianRates:
     """zeta_i^(0) (Eq. 3.18) and its Jacobian; a2 = 0. Call with y (s, n)."""
 
-    def __init__(self, problem: Problem, self_zeta0: np.ndarray | None = None) -> None:
-        self.problem = problem
+    def __init__(self, problem: Problem, self_zeta0: np.ndarray | None = None,
+                 config: RuntimeConfig | None = None) -> None:
+        self.problem, self.config = problem, config
         if self_zeta0 is None:
             theta = problem.mass
             q = 0.5 * (1.0 + problem.alpha_self)
             eps = (1.0 - problem.alpha_self) * theta
-            self_zeta0 = problem.w_self * hcs_maxwell.evaluate(theta, theta, q, eps,
-                                                               problem.d)["zeta0"]
+            self_zeta0 = problem.w_self * call(hcs_maxwell, theta, theta, q, eps, problem.d,
+                                               config=config)["zeta0"]
         self.self_zeta0 = self_zeta0
 
     def take(self, cols: np.ndarray) -> MaxwellianRates:
         """The rates object of the given mixtures."""
-        return MaxwellianRates(self.problem.take(cols), np.take(self.self_zeta0, cols, axis=1))
+        return MaxwellianRates(self.problem.take(cols), np.take(self.self_zeta0, cols, axis=1),
+                               self.config)
 
     def zeta0(self, y: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray], tuple]:
         """(self-pair w_ii zeta0_ii, cross-pair kernel outputs, cross-pair kernel arguments
@@ -133,7 +137,8 @@ class MaxwellianRates:
         # (m_ij / m_bar)(1/gamma_i - 1/gamma_j), exact for gamma_i -> gamma_j
         spread = p.c * inv_gamma[j] * np.expm1(y[j] - y[i])
         eps = p.e * (ti + tj) - 2.0 * spread
-        pairs = _with_partner_derivatives(hcs_maxwell.evaluate(ti, tj, p.q, eps, p.d))
+        pairs = _with_partner_derivatives(call(hcs_maxwell, ti, tj, p.q, eps, p.d,
+                                                   config=self.config))
         return self.self_zeta0 * np.exp(0.5 * y), pairs, (ti, tj, eps)
 
     def __call__(self, y: np.ndarray) -> State:
@@ -163,16 +168,17 @@ class SonineRates:
     """
 
     def __init__(self, problem: Problem, variant: str, maxwellian: MaxwellianRates | None = None,
-                 self_values: dict[str, np.ndarray] | None = None) -> None:
+                 self_values: dict[str, np.ndarray] | None = None,
+                 config: RuntimeConfig | None = None) -> None:
         if variant not in SONINE_VARIANTS:
             raise ValueError(f"Sonine variant must be one of {SONINE_VARIANTS}, got {variant!r}")
-        self.problem, self.variant = problem, variant
-        self.maxwellian = maxwellian or MaxwellianRates(problem)
+        self.problem, self.variant, self.config = problem, variant, config
+        self.maxwellian = maxwellian or MaxwellianRates(problem, config=config)
         if self_values is None:
             theta = problem.mass
             q = 0.5 * (1.0 + problem.alpha_self)
             eps = (1.0 - problem.alpha_self) * theta
-            out = hcs_sonine.evaluate(theta, theta, q, eps, problem.d)
+            out = call(hcs_sonine, theta, theta, q, eps, problem.d, config=config)
             self_values = {k: out[k] * (1.0 if k == "rhs_ratio" else problem.w_self)
                            for k in _SONINE_KERNELS}
         self.self_values = self_values
@@ -180,13 +186,14 @@ class SonineRates:
     def take(self, cols: np.ndarray) -> SonineRates:
         """The rates object of the given mixtures."""
         return SonineRates(self.problem.take(cols), self.variant, self.maxwellian.take(cols),
-                           {k: np.take(v, cols, axis=1) for k, v in self.self_values.items()})
+                           {k: np.take(v, cols, axis=1) for k, v in self.self_values.items()},
+                           self.config)
 
     def __call__(self, y: np.ndarray) -> State:
         p, s = self.problem, self.problem.s
         i, j = cross_pairs(s)
         zs, zp, (ti, tj, eps) = self.maxwellian.zeta0(y)
-        k = _with_partner_derivatives(hcs_sonine.evaluate(ti, tj, p.q, eps, p.d))
+        k = _with_partner_derivatives(call(hcs_sonine, ti, tj, p.q, eps, p.d, config=self.config))
         half = np.exp(0.5 * y)
         sv = {name: v * half for name, v in self.self_values.items() if name != "rhs_ratio"}
         rs = self.self_values["rhs_ratio"]

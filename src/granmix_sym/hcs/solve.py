@@ -9,7 +9,9 @@ solved self-consistently (warm-started from the Maxwellian solution).
 Backends: "numpy" (newton.py, vectorised over the batch) and "compiled" (compiled.py, the same
 iteration per mixture in machine code, needs numba); "auto" takes the compiled one for batches
 of at least COMPILED_MIN_BATCH mixtures when numba is installed. Both converge to the same
-tolerance and agree to rounding (tests/test_hcs_compiled.py).
+tolerance and agree to rounding (tests/test_hcs_compiled.py). The backend, the kernels
+(specialised or generic), the threads and the chunk size come from the RuntimeConfig
+(granmix_sym.config) passed as ``config=``.
 """
 
 from __future__ import annotations
@@ -22,22 +24,18 @@ from types import ModuleType
 
 import numpy as np
 
+from granmix_sym.config import BACKENDS, RuntimeConfig, resolve
 from granmix_sym.hcs import newton
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
 from granmix_sym.hcs.result import HCSResult
 from granmix_sym.mixture import Mixture
-from granmix_sym.parallel import threads
 
 APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
-BACKENDS = ("auto", "numpy", "compiled")
 COMPILED_MIN_BATCH = 4096
 """Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
 costs more than it saves)."""
-PAIRS_PER_CHUNK = 65536
-"""Batch elements per chunk times s^2 (about 512 KiB per pair array: the NumPy operations stay
-in the CPU caches; 2^16 was the fastest of 2^12..2^18 for binaries on this machine)."""
 COMPILED_AVAILABLE = importlib.util.find_spec("numba") is not None
 """Whether numba is installed (hcs.compiled imports it, ~0.4 s, only when first used)."""
 MAX_ITERATIONS = 60
@@ -52,13 +50,14 @@ def auto_backend(n: int) -> str:
 
 
 def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
-        backend: str = "auto") -> HCSResult:
+        backend: str | None = None, config: RuntimeConfig | None = None) -> HCSResult:
     """Temperature ratios, Sonine coefficients and cooling rate of the HCS (Eqs. 3.11-3.24).
 
     mixture: a :class:`~granmix_sym.Mixture`, possibly with batch dimensions (...), solved in
     one vectorised call. approximation: "maxwellian" (a2 = 0, zeta_i^(0) of Eq. 3.18),
     "sonine-3.21" or "sonine-3.24" (a2 from Eq. 3.21 or Eq. 3.24 fed back into zeta_i* of
-    Eq. 3.17). backend: "auto", "numpy" or "compiled" (module docstring). Returns an
+    Eq. 3.17). backend: "auto", "numpy" or "compiled" (module docstring; None: that of
+    ``config``). config: the runtime configuration (None: the default). Returns an
     :class:`~granmix_sym.hcs.result.HCSResult`; every element has converged to a relative
     residual <= 1e-13 or is flagged converged=False with a reason.
     """
@@ -66,6 +65,9 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
         raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
     if not isinstance(approximation, str) or approximation not in APPROXIMATIONS:
         raise ValueError(f"approximation must be one of {APPROXIMATIONS}, got {approximation!r}")
+    config = resolve(config)
+    if backend is None:
+        backend = config.backend
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "compiled" and not COMPILED_AVAILABLE:
@@ -84,16 +86,16 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
     fields |= {"zeta": np.empty(n), "residual": np.empty(n), "converged": np.empty(n, bool),
                "status": np.empty(n, np.int8), "iterations": np.empty(n, np.int32),
                "divergent": np.empty(n, bool)}
-    chunk = max(1, PAIRS_PER_CHUNK // (s * s))
+    chunk = max(1, config.hcs_pairs // (s * s))
 
     def solve_rows(start: int) -> None:
         rows = slice(start, start + chunk)
         problem = build(*(a[rows] for a in flat), mixture.d)
-        for name, value in _solve_chunk(problem, approximation, use_compiled).items():
+        for name, value in _solve_chunk(problem, approximation, use_compiled, config).items():
             fields[name][rows] = value.T
 
     starts = range(0, n, chunk)
-    workers = threads() if use_compiled else 1
+    workers = config.threads if use_compiled else 1
     if workers > 1 and len(starts) > 1:
         # the compiled loop releases the GIL: chunks in parallel (disjoint rows of fields)
         with ThreadPoolExecutor(min(workers, len(starts))) as pool:
@@ -110,12 +112,12 @@ def _compiled() -> ModuleType:
     return importlib.import_module("granmix_sym.hcs.compiled")
 
 
-def _solve_chunk(problem: Problem, approximation: str,
-                 use_compiled: bool) -> dict[str, np.ndarray]:
+def _solve_chunk(problem: Problem, approximation: str, use_compiled: bool,
+                 config: RuntimeConfig) -> dict[str, np.ndarray]:
     if use_compiled:
         return _finish(problem, _compiled().solve(problem, approximation, MAX_ITERATIONS,
                                                WARM_START_TOL))
-    maxwellian = MaxwellianRates(problem)
+    maxwellian = MaxwellianRates(problem, config=config)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == "maxwellian":
         out = newton.solve(maxwellian, y0, MAX_ITERATIONS)
@@ -123,7 +125,8 @@ def _solve_chunk(problem: Problem, approximation: str,
         warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
                             stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
         start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
-        rates = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian)
+        rates = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian,
+                            config=config)
         out = newton.solve(rates, start, MAX_ITERATIONS)
     return _finish(problem, out)
 

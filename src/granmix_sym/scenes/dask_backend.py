@@ -1,9 +1,9 @@
 """Chunk-wise evaluation of a scene on Dask (the optional 'dask' extra: dask[distributed]).
 
 Without an address a local cluster is started for the run (one single-threaded worker
-process per core, so that switching kernels with ``[run] kernels`` is safe); with one, the
-chunks go to that existing distributed scheduler. Each chunk is one task running
-:func:`granmix_sym.scenes.runner.run_chunk`; results come back in chunk order.
+process per core); with one, the chunks go to that existing distributed scheduler. Each chunk
+is one task running :func:`granmix_sym.scenes.runner.run_chunk`; results come back in chunk
+order.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import os
 from collections.abc import Iterator
 from typing import Any
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.scenes.spec import Scene
 
 
@@ -29,14 +30,15 @@ def client(address: str | None):
     return Client(cluster)
 
 
-def map_chunks(scene: Scene, ranges: list[tuple[int, int]],
-               address: str | None) -> Iterator[tuple[dict[str, Any], list]]:
-    """(values, trace) of every chunk ``ranges``, evaluated as Dask tasks, in order."""
+def map_chunks(scene: Scene, ranges: list[tuple[int, int]], address: str | None,
+               config: RuntimeConfig | None = None) -> Iterator[tuple[dict[str, Any], list]]:
+    """(values, trace) of every chunk ``ranges``, evaluated as Dask tasks with ``config``
+    (None: the default of each worker), in order."""
     from granmix_sym.scenes.runner import run_chunk
 
     with client(address) as dask_client:
         remote_scene = dask_client.scatter(scene, broadcast=True)
-        futures = [dask_client.submit(run_chunk, remote_scene, start, stop, pure=False)
+        futures = [dask_client.submit(run_chunk, remote_scene, start, stop, config, pure=False)
                    for start, stop in ranges]
         for future in futures:
             yield future.result()

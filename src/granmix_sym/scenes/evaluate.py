@@ -10,12 +10,11 @@ from __future__ import annotations
 import time
 import tracemalloc
 import warnings
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
-from granmix_sym.codegen import dispatch
+from granmix_sym import specialised
+from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.scenes.graph import Node
 from granmix_sym.scenes.sweep import Chunk
 
@@ -78,19 +77,19 @@ def evaluate_chunk(nodes: list[Node], requested: tuple[str, ...], chunk: Chunk,
     return {name: values[name] for name in requested}, trace
 
 
-@contextmanager
-def kernel_mode(mode: str, d: int) -> Iterator[None]:
-    """Kernels for a run: "generic" (generic-d forms only), "specialised" (kernels with d
-    substituted, generated on demand if needed: error if impossible) or "auto" (specialised
-    when available or can be generated, else generic with a warning)."""
+def kernel_config(mode: str, d: int, config: RuntimeConfig | None = None) -> RuntimeConfig:
+    """``config`` (None: the default) with the kernels of a run: "generic" (generic-d forms
+    only), "specialised" (kernels with d substituted, generated on demand into the registry
+    if needed: error if impossible) or "auto" (specialised when available or can be
+    generated, else generic with a warning)."""
+    config = resolve(config)
     if mode == "generic":
-        with dispatch.generic_kernels():
-            yield
-        return
+        return config.replace(kernels="generic")
     try:
-        dispatch.ensure_specialised(d)
-    except dispatch.SpecialisationUnavailable as error:
+        specialised.ensure_specialised(d, config=config)
+    except specialised.SpecialisationUnavailable as error:
         if mode == "specialised":
             raise
         warnings.warn(f"using the generic kernels for d = {d}: {error}", stacklevel=3)
-    yield
+        return config.replace(kernels="generic")
+    return config.replace(kernels="specialised")

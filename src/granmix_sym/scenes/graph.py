@@ -131,7 +131,7 @@ def _ones_pairs(chunk, mixture) -> np.ndarray:
 
 
 def _hcs(approximation: str, chunk, mixture):
-    return hcs(mixture, approximation=approximation)
+    return hcs(mixture, approximation=approximation, config=chunk.config)
 
 
 def _attribute(name: str, chunk, value) -> np.ndarray:
@@ -147,7 +147,7 @@ def _ratio(chunk, result) -> np.ndarray:
 
 
 def _integrals(chunk, mixture, gamma) -> dict[str, np.ndarray]:
-    values = collision_integrals(mixture, gamma)
+    values = collision_integrals(mixture, gamma, config=chunk.config)
     return {f.name: getattr(values, f.name) for f in fields(values)}
 
 
@@ -156,7 +156,7 @@ def _state(result) -> State:
 
 
 def _context(chunk, mixture, result) -> Context:
-    return Context(mixture, result.gamma)
+    return Context(mixture, result.gamma, chunk.config)
 
 
 def _shear(chunk, context, result):
@@ -172,17 +172,17 @@ def _diffusion(approximation: str, chunk, context, result):
 
 
 def _diffusion_equipartition(chunk, mixture):
-    return diffusion(mixture, equipartition=True)
+    return diffusion(mixture, equipartition=True, config=chunk.config)
 
 
 def _shear_equipartition(chunk, mixture):
-    return shear_viscosity(mixture, equipartition=True)
+    return shear_viscosity(mixture, equipartition=True, config=chunk.config)
 
 
 def _tracer(approximation: str, chunk, mixture):
     if approximation == EQUIPARTITION:
-        return tracer_diffusion(mixture, equipartition=True)
-    return tracer_diffusion(mixture, approximation=approximation)
+        return tracer_diffusion(mixture, equipartition=True, config=chunk.config)
+    return tracer_diffusion(mixture, approximation=approximation, config=chunk.config)
 
 
 def _tracer_d11(chunk, value) -> np.ndarray:

@@ -13,8 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.scenes.errors import SceneError
-from granmix_sym.scenes.evaluate import NodeError, TraceEntry, evaluate_chunk, kernel_mode
+from granmix_sym.scenes.evaluate import NodeError, TraceEntry, evaluate_chunk, kernel_config
 from granmix_sym.scenes.graph import resolve, scene_nodes
 from granmix_sym.scenes.spec import Scene
 from granmix_sym.scenes.sweep import FIELDS, chunk
@@ -51,27 +52,32 @@ def chunk_ranges(size: int, chunk_size: int) -> list[tuple[int, int]]:
     return [(start, min(size, start + chunk_size)) for start in range(0, size, chunk_size)]
 
 
-def run_chunk(scene: Scene, start: int, stop: int) -> tuple[dict[str, Any], list[TraceEntry]]:
-    """Evaluate the outputs of ``scene`` on sweep points start..stop-1 (one Dask task)."""
+def run_chunk(scene: Scene, start: int, stop: int, config: RuntimeConfig | None = None
+              ) -> tuple[dict[str, Any], list[TraceEntry]]:
+    """Evaluate the outputs of ``scene`` on sweep points start..stop-1 (one Dask task) with
+    ``config`` (None: the default) and the kernels of ``[run] kernels``."""
     nodes = resolve(scene.outputs, scene.dilute)
-    with kernel_mode(scene.kernels, scene.base.d):
-        part = chunk(scene.base, scene.sweep, start, stop, scene.dsmc)
-        try:
-            return evaluate_chunk(nodes, scene.outputs, part, scene.trace_memory)
-        except NodeError as error:
-            raise _located(scene, error) from None
+    config = kernel_config(scene.kernels, scene.base.d, config)
+    part = chunk(scene.base, scene.sweep, start, stop, scene.dsmc, config)
+    try:
+        return evaluate_chunk(nodes, scene.outputs, part, scene.trace_memory)
+    except NodeError as error:
+        raise _located(scene, error) from None
 
 
-def run(scene: Scene, dask: str | bool | None = None) -> SceneResult:
-    """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address)."""
+def run(scene: Scene, dask: str | bool | None = None, *,
+        config: RuntimeConfig | None = None) -> SceneResult:
+    """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address),
+    with the runtime configuration ``config`` (None: the default; ``[run] kernels`` sets its
+    kernels)."""
     size = scene.sweep.size
     ranges = chunk_ranges(size, scene.chunk_size)
     if dask:
         from granmix_sym.scenes.dask_backend import map_chunks
 
-        parts = map_chunks(scene, ranges, None if dask is True else dask)
+        parts = map_chunks(scene, ranges, None if dask is True else dask, config)
     else:
-        parts = (run_chunk(scene, start, stop) for start, stop in ranges)
+        parts = (run_chunk(scene, start, stop, config) for start, stop in ranges)
     data, trace = _assemble(parts, ranges, size)
     shape = scene.sweep.shape
     data = {k: v.reshape(shape + v.shape[1:]) for k, v in data.items()}

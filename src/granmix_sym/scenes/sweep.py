@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.mixture import Mixture
 from granmix_sym.scenes import expressions
 
@@ -141,7 +142,8 @@ class BaseMixture:
 
 @dataclass(frozen=True)
 class Chunk:
-    """Mixture parameters of the sweep points start..stop-1 and the DSMC options."""
+    """Mixture parameters of the sweep points start..stop-1, the DSMC options and the runtime
+    configuration the chunk is evaluated with."""
 
     masses: np.ndarray
     diameters: np.ndarray
@@ -150,13 +152,15 @@ class Chunk:
     phi: np.ndarray
     d: int
     dsmc: dict
+    config: RuntimeConfig | None = None
 
     def mixture(self) -> Mixture:
         """The batched Mixture of the chunk, batch shape (n,)."""
         return Mixture(self.masses, self.diameters, self.fractions, self.alpha, self.phi, self.d)
 
 
-def chunk(base: BaseMixture, sweep: Sweep, start: int, stop: int, dsmc: dict) -> Chunk:
+def chunk(base: BaseMixture, sweep: Sweep, start: int, stop: int, dsmc: dict,
+          config: RuntimeConfig | None = None) -> Chunk:
     """The parameters of points start..stop-1 (primary parameters first, then every ``set``)."""
     n = stop - start
     params = {
@@ -173,7 +177,7 @@ def chunk(base: BaseMixture, sweep: Sweep, start: int, stop: int, dsmc: dict) ->
     for axis in sweep.axes:
         for path, text in axis.assign:
             _assign(params, path, np.broadcast_to(expressions.evaluate(text, values), (n,)))
-    return Chunk(**params, d=base.d, dsmc=dsmc)
+    return Chunk(**params, d=base.d, dsmc=dsmc, config=config)
 
 
 def _assign(params: dict[str, np.ndarray], path: ParameterPath, value: np.ndarray) -> None:

@@ -15,19 +15,19 @@ from types import ModuleType
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.hcs.solve import auto_backend
 from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
 
-CHUNK = 16384
-"""Mixtures per chunk of the public transport functions (parallel.by_chunks): their
-(..., s, s) temporaries then stay in the CPU caches, and chunks run in parallel threads.
-The HCS backend is chosen once for the whole batch (whole_batch_backend), so that chunking
-never changes a number."""
 
-
-def whole_batch_backend(mixture: Mixture) -> str:
-    """The HCS backend hcs(mixture) would take for the whole batch ("auto")."""
+def whole_batch_backend(mixture: Mixture, config: RuntimeConfig) -> str:
+    """The HCS backend hcs(mixture, config=config) would take for the whole batch. The public
+    transport functions run in chunks of config.transport_chunk mixtures (parallel.by_chunks:
+    their (..., s, s) temporaries then stay in the CPU caches, and chunks run in parallel
+    threads) and choose the backend once with this, so that chunking never changes a number."""
+    if config.backend != "auto":
+        return config.backend
     return auto_backend(math.prod(mixture.batch_shape))
 
 
@@ -40,10 +40,12 @@ class Context:
     c (..., s, s)    chi_ij (sigma_ij/sigma_bar)^(d-1); w = x_j c_ij (Eq. 3.13)
     c_d, c_d1        chi_ij (sigma_ij/sigma_bar)^d and ^(d+1) (collisional transfer, Eq. 7.17)
     density (...)    n sigma_bar^d
+    config           the runtime configuration the kernels are evaluated with (None: default)
     """
 
-    def __init__(self, mixture: Mixture, gamma: np.ndarray):
-        self.mixture, self.gamma = mixture, gamma
+    def __init__(self, mixture: Mixture, gamma: np.ndarray,
+                 config: RuntimeConfig | None = None):
+        self.mixture, self.gamma, self.config = mixture, gamma, config
         self.s, self.d, self.x = mixture.s, mixture.d, mixture.fractions
         m = mixture.masses
         self.theta = m / (mixture.m_bar[..., None] * gamma)
@@ -67,7 +69,7 @@ class Context:
     def kernel(self, module: ModuleType) -> dict[str, np.ndarray]:
         """The outputs of a generated pair kernel at this context (evaluated once)."""
         if module.__name__ not in self._kernels:
-            self._kernels[module.__name__] = evaluate(module, *self.args)
+            self._kernels[module.__name__] = evaluate(module, *self.args, config=self.config)
         return self._kernels[module.__name__]
 
 

@@ -11,6 +11,7 @@ from functools import partial
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.generated import gradient_source as _source
 from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import transfer as _transfer
@@ -18,7 +19,6 @@ from granmix_sym.generated import xi as _xi
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
-    CHUNK,
     Context,
     diag,
     largest,
@@ -63,7 +63,8 @@ class BulkViscosity:
     converged: np.ndarray
 
 
-def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian") -> BulkViscosity:
+def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian", *,
+                   config: RuntimeConfig | None = None) -> BulkViscosity:
     """varpi_i*, eta_b*, zeta_U and their ingredients (review Eqs. 3.5, 7.7, 7.9-7.19).
 
     The W_i moments of Eq. 7.3 with D_i = f_iM W_i varpi_i / T_i (Eq. 7.18) give, for any s,
@@ -71,15 +72,19 @@ def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian") -> BulkV
       B_i = gamma_i [(2/d)(1 - p*) - zeta^(1,0)] - phi d gamma_i/d phi - A_i/(d^2 n_i T),
     solved with the equation of the most abundant species replaced by sum_i x_i varpi_i* = 0
     (Eq. 7.11, implied by the others; for s = 2 this is the review's elimination). The HCS
-    gamma_i come from ``granmix_sym.hcs(mixture, approximation)``.
+    gamma_i come from ``granmix_sym.hcs(mixture, approximation)``. config: the runtime
+    configuration (granmix_sym.config; None: the default).
     """
+    config = resolve(config)
     return by_chunks(mixture, partial(_bulk_viscosity, approximation=approximation,
-                                      backend=whole_batch_backend(mixture)), CHUNK)
+                                      backend=whole_batch_backend(mixture, config),
+                                      config=config), config)
 
 
-def _bulk_viscosity(mixture: Mixture, approximation: str, backend: str) -> BulkViscosity:
-    state = hcs_state(mixture, approximation, backend)
-    return bulk_from_state(Context(mixture, state.gamma), state, approximation)
+def _bulk_viscosity(mixture: Mixture, approximation: str, backend: str,
+                    config: RuntimeConfig) -> BulkViscosity:
+    state = hcs_state(mixture, approximation, backend, config)
+    return bulk_from_state(Context(mixture, state.gamma, config), state, approximation)
 
 
 def eta_b_prime(ctx: Context) -> np.ndarray:

@@ -5,9 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import partial
 
+from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import CHUNK, Context, whole_batch_backend
+from granmix_sym.transport._common import Context, whole_batch_backend
 from granmix_sym.transport.bulk import BulkViscosity, bulk_from_state
 from granmix_sym.transport.diffusion import Diffusion, diffusion_from_state
 from granmix_sym.transport.sensitivity import hcs_state
@@ -23,18 +24,21 @@ class TransportCoefficients:
     diffusion: Diffusion | None
 
 
-def transport_coefficients(mixture: Mixture,
-                           approximation: str = "maxwellian") -> TransportCoefficients:
-    """bulk_viscosity, shear_viscosity and (dilute) diffusion with one HCS solve (Eq. 6.1)."""
+def transport_coefficients(mixture: Mixture, approximation: str = "maxwellian", *,
+                           config: RuntimeConfig | None = None) -> TransportCoefficients:
+    """bulk_viscosity, shear_viscosity and (dilute) diffusion with one HCS solve (Eq. 6.1).
+    config: the runtime configuration (granmix_sym.config; None: the default)."""
+    config = resolve(config)
     return by_chunks(mixture, partial(_coefficients, approximation=approximation,
                                       with_diffusion=mixture.dilute,
-                                      backend=whole_batch_backend(mixture)), CHUNK)
+                                      backend=whole_batch_backend(mixture, config),
+                                      config=config), config)
 
 
 def _coefficients(mixture: Mixture, approximation: str, with_diffusion: bool,
-                  backend: str = "auto") -> TransportCoefficients:
-    state = hcs_state(mixture, approximation, backend)
-    ctx = Context(mixture, state.gamma)
+                  backend: str, config: RuntimeConfig) -> TransportCoefficients:
+    state = hcs_state(mixture, approximation, backend, config)
+    ctx = Context(mixture, state.gamma, config)
     return TransportCoefficients(
         bulk=bulk_from_state(ctx, state, approximation),
         shear=shear_from_state(ctx, state),

@@ -21,12 +21,12 @@ from functools import partial
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.generated import nu_D as _nu_D
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
-    CHUNK,
     Context,
     diag,
     largest,
@@ -94,25 +94,29 @@ def _equipartition(ctx: Context, reference: str) -> tuple[State, np.ndarray, np.
 
 
 def diffusion(mixture: Mixture, equipartition: bool = False,
-              approximation: str = "maxwellian") -> Diffusion:
+              approximation: str = "maxwellian", *,
+              config: RuntimeConfig | None = None) -> Diffusion:
     """D_ij* and D_i^T* of a dilute mixture, any s (Eqs. 6.2-6.6; equipartition: Eqs. 6.7-6.11).
 
     equipartition=True sets gamma_i = 1 and uses the review's zeta_0,eq* (the partial cooling
     rate of species 1 at gamma = 1, Eqs. 6.7-6.8) with its derivatives at fixed gamma.
+    config: the runtime configuration (granmix_sym.config; None: the default).
     """
     _require_dilute(mixture)
+    config = resolve(config)
     return by_chunks(mixture, partial(_diffusion, equipartition=equipartition,
                                       approximation=approximation,
-                                      backend=whole_batch_backend(mixture)), CHUNK)
+                                      backend=whole_batch_backend(mixture, config),
+                                      config=config), config)
 
 
 def _diffusion(mixture: Mixture, equipartition: bool, approximation: str,
-               backend: str) -> Diffusion:
+               backend: str, config: RuntimeConfig) -> Diffusion:
     if equipartition:
-        ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)))
+        ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)), config)
         return _solve(ctx, *_equipartition(ctx, "species1"))
-    state = hcs_state(mixture, approximation, backend)
-    return diffusion_from_state(Context(mixture, state.gamma), state, approximation)
+    state = hcs_state(mixture, approximation, backend, config)
+    return diffusion_from_state(Context(mixture, state.gamma, config), state, approximation)
 
 
 def diffusion_from_state(ctx: Context, state: State, approximation: str) -> Diffusion:
@@ -122,12 +126,14 @@ def diffusion_from_state(ctx: Context, state: State, approximation: str) -> Diff
 
 
 def tracer_diffusion(mixture: Mixture, equipartition: bool = False,
-                     approximation: str = "maxwellian") -> Diffusion:
+                     approximation: str = "maxwellian", *,
+                     config: RuntimeConfig | None = None) -> Diffusion:
     """The tracer limit x_1 -> 0 of species 1 (index 0) in ``mixture`` (Eqs. 6.11.1-6.11.2).
 
     The fractions of the other species are rescaled to sum to 1 and x_1 is set to 0 exactly;
     D[..., 0, 0] is D_11* = gamma_1 / (nu_D* - zeta0*/2) of Eq. 6.11.1, and D_1^T* = 0.
     equipartition=True uses gamma = 1 and the mixture cooling rate (the excess gas's, Eq. 6.11.2).
+    config: the runtime configuration (granmix_sym.config; None: the default).
     """
     _require_dilute(mixture)
     x = np.array(mixture.fractions)
@@ -138,8 +144,8 @@ def tracer_diffusion(mixture: Mixture, equipartition: bool = False,
     x[..., 0] = 0.0
     tracer = Mixture(mixture.masses, mixture.diameters, x, mixture.alpha, 0.0, mixture.d)
     if not equipartition:
-        return diffusion(tracer, approximation=approximation)
-    ctx = Context(tracer, np.ones(tracer.batch_shape + (tracer.s,)))
+        return diffusion(tracer, approximation=approximation, config=config)
+    ctx = Context(tracer, np.ones(tracer.batch_shape + (tracer.s,)), config)
     return _solve(ctx, *_equipartition(ctx, "mixture"))
 
 

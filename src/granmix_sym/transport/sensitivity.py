@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from granmix_sym.chi import moment, sigma_pair
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.generated import Lambda as _Lambda
 from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.generated import zeta1 as _zeta1
@@ -42,9 +43,10 @@ def check_approximation(approximation: str) -> str:
 
 
 def hcs_state(mixture: Mixture, approximation: str = "maxwellian",
-              backend: str = "auto") -> State:
+              backend: str | None = None, config: RuntimeConfig | None = None) -> State:
     """The HCS temperature ratios, a2 and cooling rate of granmix_sym.hcs (review Sec. 3)."""
-    result = hcs(mixture, approximation=check_approximation(approximation), backend=backend)
+    result = hcs(mixture, approximation=check_approximation(approximation), backend=backend,
+                 config=config)
     return State(np.asarray(result.gamma, dtype=float), np.asarray(result.a2, dtype=float),
                  np.asarray(result.zeta, dtype=float), np.asarray(result.converged))
 

@@ -21,6 +21,7 @@ from functools import partial
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.generated import gradient_source as _source
 from granmix_sym.generated import tau as _tau
 from granmix_sym.generated import transfer as _transfer
@@ -28,7 +29,6 @@ from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
-    CHUNK,
     Context,
     diag,
     rowsum,
@@ -65,20 +65,24 @@ def equipartition_state(ctx: Context) -> State:
 
 
 def shear_viscosity(mixture: Mixture, equipartition: bool = False,
-                    approximation: str = "maxwellian") -> ShearViscosity:
-    """eta*, first Sonine (module docstring); equipartition=True: gamma_i = 1 (Sec. 6 figures)."""
+                    approximation: str = "maxwellian", *,
+                    config: RuntimeConfig | None = None) -> ShearViscosity:
+    """eta*, first Sonine (module docstring); equipartition=True: gamma_i = 1 (Sec. 6 figures).
+    config: the runtime configuration (granmix_sym.config; None: the default)."""
+    config = resolve(config)
     return by_chunks(mixture, partial(_shear_viscosity, equipartition=equipartition,
                                       approximation=approximation,
-                                      backend=whole_batch_backend(mixture)), CHUNK)
+                                      backend=whole_batch_backend(mixture, config),
+                                      config=config), config)
 
 
 def _shear_viscosity(mixture: Mixture, equipartition: bool, approximation: str,
-                     backend: str) -> ShearViscosity:
+                     backend: str, config: RuntimeConfig) -> ShearViscosity:
     if equipartition:
-        ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)))
+        ctx = Context(mixture, np.ones(mixture.batch_shape + (mixture.s,)), config)
         return shear_from_state(ctx, equipartition_state(ctx))
-    state = hcs_state(mixture, approximation, backend)
-    return shear_from_state(Context(mixture, state.gamma), state)
+    state = hcs_state(mixture, approximation, backend, config)
+    return shear_from_state(Context(mixture, state.gamma, config), state)
 
 
 def shear_from_state(ctx: Context, state: State) -> ShearViscosity:

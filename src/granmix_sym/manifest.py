@@ -1,10 +1,10 @@
-"""Content hashes and generated/MANIFEST.json (standard library only: the cached path of the
-runner must not import SymPy).
+"""generated/MANIFEST.json: what the generator emitted, read by the runtime and the generator.
 
-The input hash of a kernel covers everything its emitted files are a function of: the
-derivation file (and the helper modules next to it), every file of the symbolic engine and of
-the code generator (templates included), and :data:`GENERATOR_VERSION`. A kernel whose input
-hash and emitted-file hashes match the manifest is up to date and is not regenerated.
+Standard library only (the cached path of the generator and the runtime must not import
+SymPy). The runtime reads the kernels' input hashes to name the specialised kernels it caches
+(granmix_sym.specialised); the generator writes the manifest and decides from it what is up to
+date (granmix_sym.codegen.input_hash computes the input hashes). A runtime module, outside
+codegen/: editing it changes no input hash.
 """
 
 from __future__ import annotations
@@ -33,37 +33,6 @@ def sha256_file(path: Path) -> str | None:
         return sha256_bytes(path.read_bytes())
     except FileNotFoundError:
         return None
-
-
-def tree_files(root: Path) -> list[Path]:
-    """Every file below ``root``, sorted, without Python caches."""
-    return sorted(
-        p
-        for p in root.rglob("*")
-        if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"
-    )
-
-
-def shared_input_hash(trees: dict[str, Path], extra_files: list[Path]) -> str:
-    """Hash of the inputs every kernel depends on.
-
-    trees:       label -> directory (e.g. "symbolic" -> src/granmix_sym/symbolic); each file is
-                 hashed with its path relative to the directory, so renames count as changes.
-    extra_files: further files hashed by name (helper modules beside the derivations).
-    """
-    digest = hashlib.sha256(f"granmix_sym.codegen {GENERATOR_VERSION}\n".encode())
-    for label, root in sorted(trees.items()):
-        for path in tree_files(root):
-            name = f"{label}/{path.relative_to(root).as_posix()}"
-            digest.update(f"{name}\n{sha256_bytes(path.read_bytes())}\n".encode())
-    for path in sorted(extra_files):
-        digest.update(f"extra/{path.name}\n{sha256_bytes(path.read_bytes())}\n".encode())
-    return digest.hexdigest()
-
-
-def kernel_input_hash(shared: str, source: str, derivation_bytes: bytes) -> str:
-    """Input hash of one kernel: the shared hash, its source path and the derivation's bytes."""
-    return sha256_bytes(f"{shared}\n{source}\n".encode() + derivation_bytes)
 
 
 @dataclass(frozen=True)
