@@ -134,12 +134,14 @@ def test_runtime_import_is_free_of_sympy():
 
 
 def test_chunked_evaluation_is_bit_for_bit():
-    from granmix_sym.kernels import evaluate
+    from granmix_sym import RuntimeConfig
+    from granmix_sym.kernels import call, evaluate
 
     rng = np.random.default_rng(3)
     args = [rng.uniform(0.2, 5, (3, 7001)), rng.uniform(0.2, 5, 7001),
             rng.uniform(0.1, 0.9, (3, 1)), 0.8]
-    whole = Lambda.evaluate(*args, 3)
-    parts = evaluate(Lambda, *args, 3, chunk=1000)
-    for name in Lambda.OUTPUTS:
-        np.testing.assert_array_equal(parts[name], whole[name])
+    for config in (None, RuntimeConfig(kernels="generic")):
+        whole = call(Lambda, *args, 3, config=config)
+        parts = evaluate(Lambda, *args, 3, chunk=1000, config=config)
+        for name in Lambda.OUTPUTS:
+            np.testing.assert_array_equal(parts[name], whole[name])

@@ -118,9 +118,9 @@ def test_dilute_mixture_skips_the_collisional_transfer_kernels(monkeypatch):
     evaluated = []
     original = _common.evaluate
 
-    def recording(module, *args):
+    def recording(module, *args, **options):
         evaluated.append(module.__name__)
-        return original(module, *args)
+        return original(module, *args, **options)
 
     monkeypatch.setattr(_common, "evaluate", recording)
     mix = dict(masses=[3.0, 1.0], diameters=[1.0, 1.4], fractions=[0.3, 0.7], alpha=0.8)
