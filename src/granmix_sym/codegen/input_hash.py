@@ -76,9 +76,8 @@ def input_hashes(
     """source (derivations/<name>.py) -> input hash, for every derivation of
     ``derivations_dir``, with the generator of ``package_dir`` (default: this installation)."""
     shared = generator_hash(derivations_dir, specialise, package_dir)
-    return {
-        source_name(path, derivations_dir): kernel_input_hash(
-            shared, source_name(path, derivations_dir), path.read_bytes()
-        )
-        for path in derivation_files(Path(derivations_dir))
-    }
+    hashes = {}
+    for path in derivation_files(Path(derivations_dir)):
+        source = source_name(path, derivations_dir)
+        hashes[source] = kernel_input_hash(shared, source, path.read_bytes())
+    return hashes
