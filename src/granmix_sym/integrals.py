@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.generated import Lambda as _Lambda
 from granmix_sym.generated import omega as _omega
 from granmix_sym.generated import xi as _xi
@@ -24,9 +25,12 @@ from granmix_sym.mixture import Mixture
 from granmix_sym.pairs import PairTable, pair_table
 
 
-def species_sums(module, table: PairTable, **kwargs) -> dict[str, np.ndarray]:
-    """The species sums a generated module declares (its ``assemble``), at the pair table."""
-    return module.assemble(table, evaluate(module, *table.kernel_args()), **kwargs)
+def species_sums(module, table: PairTable, config: RuntimeConfig | None = None,
+                 **kwargs) -> dict[str, np.ndarray]:
+    """The species sums a generated module declares (its ``assemble``), at the pair table,
+    with its kernels evaluated as ``config`` says (None: the default)."""
+    return module.assemble(table, evaluate(module, *table.kernel_args(), config=config),
+                           **kwargs)
 
 
 @dataclass(frozen=True)
@@ -51,20 +55,26 @@ class CollisionIntegrals:
     xi: np.ndarray
 
 
-def collision_integrals(mixture: Mixture, gamma) -> CollisionIntegrals:
+def collision_integrals(mixture: Mixture, gamma, *,
+                        config: RuntimeConfig | None = None) -> CollisionIntegrals:
     """All Maxwellian and first-Sonine collision integrals at temperature ratios gamma_i = T_i/T.
 
     gamma has shape (..., s), > 0, with sum_i x_i gamma_i = 1 (Eq. 2.9). chi_ij is included
     as in Eqs. 3.13 and 3.19; frequencies are in units of nu = n sigma_bar^(d-1) v_th
-    (Eqs. 3.17-3.20, 7.20-7.22).
+    (Eqs. 3.17-3.20, 7.20-7.22). config: the runtime configuration (granmix_sym.config;
+    None: the default).
     """
     table = pair_table(mixture, mixture.check_gamma(gamma))
-    lam = species_sums(_Lambda, table)
+
+    def sums(module) -> dict[str, np.ndarray]:
+        return species_sums(module, table, config=config)
+
+    lam = sums(_Lambda)
     return CollisionIntegrals(
-        zeta0=species_sums(_zeta0, table)["zeta0"],
-        zeta1=species_sums(_zeta1, table)["zeta1"],
+        zeta0=sums(_zeta0)["zeta0"],
+        zeta1=sums(_zeta1)["zeta1"],
         Lambda0=lam["Lambda0"],
         Lambda1=lam["Lambda1"],
-        omega=species_sums(_omega, table)["omega"],
-        xi=species_sums(_xi, table)["xi"],
+        omega=sums(_omega)["omega"],
+        xi=sums(_xi)["xi"],
     )

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.scenes import dask_backend
 from granmix_sym.scenes.evaluate import TraceEntry
 from granmix_sym.scenes.graph import scene_nodes
@@ -46,14 +47,17 @@ class SceneResult:
         return tuple(entry.node for entry in self.trace)
 
 
-def run(scene: Scene, dask: str | bool | None = None) -> SceneResult:
-    """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address)."""
+def run(scene: Scene, dask: str | bool | None = None, *,
+        config: RuntimeConfig | None = None) -> SceneResult:
+    """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address),
+    with the runtime configuration ``config`` (None: the default; ``[run] kernels`` sets its
+    kernels)."""
     size = scene.sweep.size
     ranges = chunk_ranges(size, scene.chunk_size)
     if dask:
-        parts = dask_backend.map_chunks(scene, ranges, None if dask is True else dask)
+        parts = dask_backend.map_chunks(scene, ranges, None if dask is True else dask, config)
     else:
-        parts = (run_chunk(scene, start, stop) for start, stop in ranges)
+        parts = (run_chunk(scene, start, stop, config) for start, stop in ranges)
     data, trace = _assemble(parts, ranges, size)
     shape = scene.sweep.shape
     data = {k: v.reshape(shape + v.shape[1:]) for k, v in data.items()}

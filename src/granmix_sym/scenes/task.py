@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.scenes.errors import SceneError
-from granmix_sym.scenes.evaluate import NodeError, TraceEntry, evaluate_chunk, kernel_mode
+from granmix_sym.scenes.evaluate import NodeError, TraceEntry, evaluate_chunk, kernel_config
 from granmix_sym.scenes.graph import resolve
 from granmix_sym.scenes.spec import Scene
 from granmix_sym.scenes.sweep import FIELDS, chunk
@@ -20,15 +21,17 @@ def chunk_ranges(size: int, chunk_size: int) -> list[tuple[int, int]]:
     return [(start, min(size, start + chunk_size)) for start in range(0, size, chunk_size)]
 
 
-def run_chunk(scene: Scene, start: int, stop: int) -> tuple[dict[str, Any], list[TraceEntry]]:
-    """Evaluate the outputs of ``scene`` on sweep points start..stop-1 (one Dask task)."""
+def run_chunk(scene: Scene, start: int, stop: int, config: RuntimeConfig | None = None
+              ) -> tuple[dict[str, Any], list[TraceEntry]]:
+    """Evaluate the outputs of ``scene`` on sweep points start..stop-1 (one Dask task) with
+    ``config`` (None: the default) and the kernels of ``[run] kernels``."""
     nodes = resolve(scene.outputs, scene.dilute)
-    with kernel_mode(scene.kernels, scene.base.d):
-        part = chunk(scene.base, scene.sweep, start, stop, scene.dsmc)
-        try:
-            return evaluate_chunk(nodes, scene.outputs, part, scene.trace_memory)
-        except NodeError as error:
-            raise located(scene, error) from None
+    config = kernel_config(scene.kernels, scene.base.d, config)
+    part = chunk(scene.base, scene.sweep, start, stop, scene.dsmc, config)
+    try:
+        return evaluate_chunk(nodes, scene.outputs, part, scene.trace_memory)
+    except NodeError as error:
+        raise located(scene, error) from None
 
 
 def located(scene: Scene, error: NodeError) -> SceneError:
