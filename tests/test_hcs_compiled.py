@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from granmix_sym import Mixture, hcs
-from granmix_sym.hcs.solve import APPROXIMATIONS
+from granmix_sym.hcs import APPROXIMATIONS
 
 pytest.importorskip("numba")
 compiled = importlib.import_module("granmix_sym.hcs.compiled")
