@@ -3,7 +3,10 @@
 `register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
 ``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
 ``python -m granmix_sym.dsmc.cli --masses 1 1 --diameters 1 1 --fractions .5 .5 --alpha .8``.
-Exit codes: 0 done, 2 bad input, 130 interrupted (checkpoint written when --output is given).
+Exit codes: 0 done, 1 out of memory (a --force run) or stdout closed early (the result file
+is written first), 2 bad input (one line on stderr, checked before the run: the mixture, the
+counts, --output and its checkpoint, the estimate of memory and time), 130 interrupted
+(checkpoint written when --output is given).
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -18,8 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from granmix_sym.cliargs import add_mixture_arguments, mixture_from_args
-from granmix_sym.dsmc.simulate import simulate, species_counts
+from granmix_sym.dsmc import resources
+from granmix_sym.dsmc.simulate import estimate, simulate, species_counts
+from granmix_sym.dsmc.storage import check_writable, remove_stale_temporaries
 from granmix_sym.mixture import Mixture
+
+ANNOUNCE_SECONDS = 10.0  # runs estimated longer than this announce their estimate on stderr
 
 
 def checkpoint_path(output: str | Path) -> Path:
@@ -28,19 +36,34 @@ def checkpoint_path(output: str | Path) -> Path:
     return output.with_name(output.name + ".checkpoint")
 
 
+def integer(text: str) -> int:
+    """An integer option that may be written 20000 or 2e4."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value.is_integer()):
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}")
+    return int(value)
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The options of the dsmc subcommand."""
     add_mixture_arguments(p)
-    p.add_argument("--particles", type=int, default=100000, help="particles per replica")
+    p.add_argument("--particles", type=integer, default=100000,
+                   help="particles per replica (20000 or 2e4)")
     p.add_argument("--collisions-per-particle", type=float, default=200.0,
                    help="run length in collisions per particle")
-    p.add_argument("--replicas", type=int, default=5, help="independent replicas")
+    p.add_argument("--replicas", type=integer, default=5, help="independent replicas")
     p.add_argument("--seed", type=int, default=1, help="random seed (>= 0)")
     p.add_argument("--threads", type=int, help="replicas run in parallel (default: one per core "
                    "with numba); the numbers do not depend on it")
     p.add_argument("--output", help="write the result (.npz) here; checkpoints go beside it")
     p.add_argument("--resume", action="store_true", help="continue from the checkpoint of --output")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--force", action="store_true",
+                   help="run even when the estimate exceeds the available memory or the time "
+                        "limit (docs/dsmc.md, Limits)")
 
 
 def register(subparsers) -> argparse.ArgumentParser:
@@ -66,6 +89,11 @@ def _check_counts(args, parser, mixture: Mixture) -> None:
         parser.error(f"--threads must be >= 1, got {args.threads}")
     if args.resume and args.output is None:
         parser.error("--resume needs --output (the checkpoint lives beside it)")
+    absent = np.flatnonzero(mixture.fractions == 0)
+    if absent.size:
+        i = int(absent[0]) + 1
+        parser.error(f"--fractions: x_{i} = 0; the DSMC needs every species present (x_i > 0): "
+                     f"leave species {i} out")
     counts = species_counts(mixture.fractions, args.particles)
     if counts.min() < 2:
         need = math.ceil(2.0 / float(np.min(mixture.fractions)))
@@ -115,16 +143,49 @@ def _summary(res) -> str:
     return "\n".join(lines)
 
 
+def _check_output(args, parser) -> Path | None:
+    """The checkpoint path of --output, after checking that both files can be written there
+    (and removing the temporaries that killed runs left beside them)."""
+    if args.output is None:
+        return None
+    ckpt = checkpoint_path(args.output)
+    try:
+        for path in (Path(args.output), ckpt):
+            check_writable(path, "--output" if path == Path(args.output) else "checkpoint")
+            remove_stale_temporaries(path)
+    except ValueError as exc:
+        parser.error(str(exc))
+    return ckpt
+
+
+def _print(text: str) -> int:
+    """Print the result; 1 (quietly) when the reader of stdout has gone (| head)."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit
+        return 1
+    return 0
+
+
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Run the dsmc subcommand for parsed arguments; returns the exit code."""
     mixture = mixture_from_args(args, parser, dims=(2, 3))  # the DSMC runs d = 2 and 3
     _check_counts(args, parser, mixture)
-    ckpt = checkpoint_path(args.output) if args.output else None
+    ckpt = _check_output(args, parser)
+    try:
+        est = estimate(mixture, args.particles, args.collisions_per_particle, args.replicas,
+                       threads=args.threads)
+        resources.check(est, args.force)
+    except ValueError as exc:
+        parser.error(str(exc))
+    if est.seconds > ANNOUNCE_SECONDS:
+        print(f"dsmc: estimated {est}", file=sys.stderr, flush=True)
     bar = ProgressBar()
     try:
         res = simulate(mixture, args.particles, args.collisions_per_particle, args.replicas,
                        args.seed, checkpoint=ckpt, resume=args.resume, progress=bar,
-                       threads=args.threads)
+                       threads=args.threads, force=args.force)
     except KeyboardInterrupt:
         bar.close()
         where = f"; checkpoint in {ckpt}, continue with --resume" if ckpt else ""
@@ -133,11 +194,14 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     except ValueError as exc:
         bar.close()
         parser.error(str(exc))
+    except MemoryError:
+        bar.close()
+        print(f"dsmc: out of memory (the run was estimated at {est})", file=sys.stderr)
+        return 1
     bar.close()
     if args.output:
         res.save(args.output)
-    print(json.dumps(res.to_dict()) if args.json else _summary(res))
-    return 0
+    return _print(json.dumps(res.to_dict()) if args.json else _summary(res))
 
 
 def main(argv: list[str] | None = None) -> int:

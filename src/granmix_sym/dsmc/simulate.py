@@ -38,11 +38,12 @@ from pathlib import Path
 
 import numpy as np
 
-from granmix_sym.dsmc import accel
+from granmix_sym.dsmc import accel, resources
+from granmix_sym.dsmc import checkpoint as checkpoints
 from granmix_sym.dsmc.collide import SUPPORTED_DIMS, PairTypes, substep, unit_ball_volume
 from granmix_sym.dsmc.observables import flow_velocity, species_moments
 from granmix_sym.dsmc.result import DsmcResult
-from granmix_sym.dsmc.storage import atomic_savez, from_json_array, load_npz, to_json_array
+from granmix_sym.dsmc.storage import check_writable, from_json_array, to_json_array
 from granmix_sym.mixture import Mixture
 
 MAX_CANDIDATE_FRACTION = 0.5  # at most this fraction of a species is a candidate per sub-step
@@ -52,6 +53,11 @@ BACKENDS = ("auto", "numpy", "numba")
 DEFAULT_SUBSTEP = {"numba": 3e-4, "numpy": 3e-3}
 """Default sub-step eps (expected collisions per particle per sub-step) of each backend."""
 RESCALE_BELOW = 1e-4  # stored velocities are rescaled to T = 1 when T < this (or T > 1/this)
+MAX_MASS_RATIO = 1e8
+"""Largest m_max/m_min: beyond it a heavy and a light species hardly exchange energy (mu_ij
+mu_ji ~ m_min/m_max per collision), so no run reaches their stationary state."""
+MAX_DIAMETER_RATIO = 1e4
+"""Largest sigma_max/sigma_min (collision rates span its (d-1)-th power)."""
 
 
 def species_counts(fractions: np.ndarray, particles: int) -> np.ndarray:
@@ -81,7 +87,8 @@ def _check_positive(name: str, value, high: float = math.inf) -> float:
 class _Setup:
     """Run constants shared by all replicas."""
 
-    mixture: Mixture
+    mixture: Mixture  # in the run's internal units (see _internal_units)
+    given: Mixture  # as given (recorded in the configuration)
     counts: np.ndarray
     offsets: np.ndarray
     types: PairTypes
@@ -115,16 +122,49 @@ def mean_free_path_11(mixture: Mixture, x1: float) -> float:
                   * float(mixture.diameters[0]) ** (d - 1))
 
 
-def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sample_every,
+def _power_of_two_near(values: np.ndarray, step: int) -> float:
+    """2^(step k) closest to the geometric mean of the extreme values (exact scaling)."""
+    centre = 0.5 * (math.log2(float(values.min())) + math.log2(float(values.max())))
+    return math.ldexp(1.0, step * round(centre / step))
+
+
+def _internal_units(mixture: Mixture) -> Mixture:
+    """The mixture in units of mass and length where the masses and diameters are of order
+    one. Every output of the DSMC (gamma_i, a2_i, zeta*, t/t0, collisions per particle) is
+    dimensionless, so a run does not depend on the units: masses of 1e-300 give the numbers of
+    masses of 1. The unit of mass is a power of 4 and that of length a power of 2, so the
+    stored velocities scale by powers of 2 and a run in the given units, where it does not
+    overflow, is the same run bit for bit."""
+    ratios = (("masses", MAX_MASS_RATIO), ("diameters", MAX_DIAMETER_RATIO))
+    for name, limit in ratios:
+        values = getattr(mixture, name)
+        if float(values.max()) > limit * float(values.min()):
+            raise ValueError(f"{name}: the DSMC needs max/min <= {limit:g}, got "
+                             f"{float(values.max()):g}/{float(values.min()):g}")
+    mass = _power_of_two_near(mixture.masses, 2)
+    length = _power_of_two_near(mixture.diameters, 1)
+    if mass == 1.0 and length == 1.0:
+        return mixture
+    return Mixture(mixture.masses / mass, mixture.diameters / length, mixture.fractions,
+                   mixture.alpha, float(mixture.phi), mixture.d)
+
+
+def _make_setup(given, particles, collisions_per_particle, T0, substep_, sample_every,
                 backend) -> _Setup:
-    if mixture.batch_shape != ():
+    if given.batch_shape != ():
         raise ValueError(
             "the DSMC takes a single mixture, got a batched one "
-            f"(batch_shape {mixture.batch_shape})"
+            f"(batch_shape {given.batch_shape})"
         )
-    d, s = mixture.d, mixture.s
+    d, s = given.d, given.s
     if d not in SUPPORTED_DIMS:
         raise ValueError(f"d must be one of {SUPPORTED_DIMS} for the DSMC, got {d}")
+    absent = np.flatnonzero(given.fractions == 0)
+    if absent.size:
+        i = int(absent[0]) + 1
+        raise ValueError(f"fractions: x_{i} = 0; the DSMC needs every species present "
+                         f"(x_i > 0): leave species {i} out")
+    mixture = _internal_units(given)
     backend = _resolve_backend(backend)
     particles = _check_int("particles", particles, 2 * s)
     cpp = _check_positive("collisions_per_particle", collisions_per_particle)
@@ -148,6 +188,7 @@ def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sampl
     l11 = mean_free_path_11(mixture, float(x[0]))
     return _Setup(
         mixture=mixture,
+        given=given,
         counts=counts,
         offsets=np.concatenate(([0], np.cumsum(counts)[:-1])),
         types=PairTypes.build(mixture, counts),
@@ -161,7 +202,7 @@ def _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sampl
 
 
 def _config(setup: _Setup, replicas: int, seed: int) -> dict:
-    m = setup.mixture
+    m = setup.given
     return {
         "version": CHECKPOINT_VERSION,
         "masses": m.masses.tolist(),
@@ -220,18 +261,20 @@ class _Replica:
 
     # --- state -----------------------------------------------------------------------------
     _ARRAYS = ("cpp", "t", "logt", "gamma", "a2", "zeta", "u", "omega_max", "carry")
-    _SCALARS = ("collisions", "k", "time", "log_lambda", "temp", "dtau")
 
     def state(self) -> dict:
         """Everything needed to continue this replica bit for bit (checkpoint content)."""
         out = {name: getattr(self, name) for name in self._ARRAYS}
-        out["scalars"] = to_json_array({name: getattr(self, name) for name in self._SCALARS})
+        out["scalars"] = to_json_array({name: getattr(self, name)
+                                        for name in checkpoints.SCALARS})
         out["rng"] = to_json_array(self.rng.bit_generator.state)
         if self.xoshiro is not None:
             out["xoshiro"] = self.xoshiro
         return out
 
     def _restore(self, state: dict) -> None:
+        """Continue from a checkpoint's state (validated by checkpoint.read); ValueError if
+        its sub-step would draw more candidates than a species has particles."""
         for name in self._ARRAYS:
             setattr(self, name, np.array(state[name]))
         for name, value in from_json_array(state["scalars"]).items():
@@ -239,6 +282,9 @@ class _Replica:
         self.rng.bit_generator.state = from_json_array(state["rng"])
         if "xoshiro" in state:
             self.xoshiro = np.array(state["xoshiro"])
+        if self.dtau > self._longest_substep() * (1.0 + 1e-9):
+            raise ValueError(f"sub-step dtau = {self.dtau!r} exceeds its limit "
+                             f"{self._longest_substep()!r} for the saved omega_max")
 
     def series(self) -> dict:
         """The finished replica's time series and collision count."""
@@ -290,11 +336,16 @@ class _Replica:
         mean_g = math.sqrt(2.0) * math.gamma((d + 1) / 2) / math.gamma(d / 2)
         mean_g *= np.sqrt(temps[t.i] / m[t.i] + temps[t.j] / m[t.j])
         freq = 2.0 * np.sum(t.rate * t.weight * mean_g) / st.n
-        dtau = st.substep / freq
+        return min(st.substep / freq, self._longest_substep())
+
+    def _longest_substep(self) -> float:
+        """The longest dtau at which no species has more than MAX_CANDIDATE_FRACTION of its
+        particles drawn as candidates (at the current omega_max)."""
+        st, t = self.setup, self.setup.types
         per_species = np.zeros(st.counts.size)
         np.add.at(per_species, t.i, t.rate * self.omega_max)
         np.add.at(per_species, t.j, t.rate * self.omega_max)
-        return min(dtau, MAX_CANDIDATE_FRACTION * float(np.min(st.counts / per_species)))
+        return MAX_CANDIDATE_FRACTION * float(np.min(st.counts / per_species))
 
     def advance(self) -> None:
         """Collide until the next sample target (collisions per particle), then sample.
@@ -354,34 +405,53 @@ class _StopFlag:
 
 
 _SERIES_KEYS = ("cpp", "t", "logt", "gamma", "a2", "zeta")
-_NOT_STARTED, _RUNNING, _FINISHED = 0, 1, 2
 
 
 def _write_checkpoint(path: Path, config: dict, slots: list) -> None:
     """slots[r]: None (not started), a running _Replica, or the finished series dict."""
-    status = [_NOT_STARTED if v is None else _FINISHED if isinstance(v, dict) else _RUNNING
-              for v in slots]
-    arrays = {"config": to_json_array(config), "status": np.asarray(status)}
-    for r, slot in enumerate(slots):
-        if slot is not None:
-            part = slot if isinstance(slot, dict) else slot.state()
-            arrays.update({f"r{r}_{k}": v for k, v in part.items()})
-    atomic_savez(path, arrays)
+    status = [checkpoints.NOT_STARTED if v is None else checkpoints.FINISHED
+              if isinstance(v, dict) else checkpoints.RUNNING for v in slots]
+    parts = [v if v is None or isinstance(v, dict) else v.state() for v in slots]
+    checkpoints.write(path, config, status, parts)
 
 
-def _read_checkpoint(path: Path, config: dict) -> list[tuple[int, dict]]:
-    data = load_npz(path)
-    saved = from_json_array(data["config"])
-    diff = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
-    if diff:
-        raise ValueError(f"checkpoint {path} belongs to a different run ({', '.join(diff)} differ)")
-    return [(int(code), {k[len(f"r{r}_"):]: v for k, v in data.items() if k.startswith(f"r{r}_")})
-            for r, code in enumerate(data["status"])]
+def _layout(setup: _Setup) -> checkpoints.Layout:
+    return checkpoints.Layout(samples=setup.targets.size, species=setup.counts.size,
+                             particles=setup.n, d=setup.mixture.d, types=setup.types.i.size,
+                             numba=setup.backend == "numba")
 
 
 def default_threads(backend: str, replicas: int) -> int:
     """Threads for the replicas: one per core with the numba backend (nogil kernels), else 1."""
     return min(replicas, os.cpu_count() or 1) if backend == "numba" else 1
+
+
+def _prepare(mixture, particles, collisions_per_particle, replicas, seed, T0, substep_,
+             sample_every, backend, threads) -> tuple[_Setup, int, int, int]:
+    setup = _make_setup(mixture, particles, collisions_per_particle, T0, substep_, sample_every,
+                        backend)
+    replicas = _check_int("replicas", replicas, 1)
+    seed = _check_int("seed", seed, 0)
+    threads = default_threads(setup.backend, replicas) if threads is None else _check_int(
+        "threads", threads, 1)
+    return setup, replicas, seed, threads
+
+
+def _estimate(setup: _Setup, replicas: int, threads: int) -> resources.Estimate:
+    return resources.estimate(setup.n, setup.counts.size, setup.mixture.d, setup.targets.size,
+                              replicas, threads, setup.backend, float(setup.targets[-1]),
+                              setup.substep)
+
+
+def estimate(mixture: Mixture, particles: int = 100000, collisions_per_particle: float = 200,
+             replicas: int = 5, *, substep: float | None = None, sample_every: float = 0.5,
+             backend: str = "auto", threads: int | None = None) -> resources.Estimate:
+    """Memory and wall time that :func:`simulate` with these arguments will need (checked by
+    it before the run; docs/dsmc.md, "Limits"). Same ValueErrors as simulate."""
+    setup, replicas, _, threads = _prepare(mixture, particles, collisions_per_particle,
+                                           replicas, 0, None, substep, sample_every, backend,
+                                           threads)
+    return _estimate(setup, replicas, threads)
 
 
 def simulate(
@@ -400,6 +470,7 @@ def simulate(
     progress: Callable[[float], None] | None = None,
     backend: str = "auto",
     threads: int | None = None,
+    force: bool = False,
 ) -> DsmcResult:
     """Homogeneous DSMC of the Enskog-Boltzmann equation (3.1) for a mixture (review Sec. 4.1).
 
@@ -416,28 +487,36 @@ def simulate(
     ``resume=True`` continues from that file and ends with the same numbers as an
     uninterrupted run. ``progress(fraction)`` is called after every sample. ``threads``
     replicas run at a time (default: default_threads). Same seed, same numbers, whatever the
-    thread count.
+    thread count; the numbers do not depend on the units of the masses and diameters either.
+
+    Before anything runs, the checkpoint's folder must take new files, a resumed checkpoint
+    must pass every check of checkpoint.read (ValueError naming it), and the run's estimate
+    (:func:`estimate`) must fit the machine's memory and resources.MAX_HOURS, unless
+    ``force``.
     """
-    setup = _make_setup(mixture, particles, collisions_per_particle, T0, substep, sample_every,
-                        backend)
-    replicas = _check_int("replicas", replicas, 1)
-    seed = _check_int("seed", seed, 0)
-    threads = default_threads(setup.backend, replicas) if threads is None else _check_int(
-        "threads", threads, 1)
+    setup, replicas, seed, threads = _prepare(mixture, particles, collisions_per_particle,
+                                              replicas, seed, T0, substep, sample_every,
+                                              backend, threads)
+    resources.check(_estimate(setup, replicas, threads), force)
     config = _config(setup, replicas, seed)
     ckpt = Path(checkpoint) if checkpoint is not None else None
-    children = np.random.SeedSequence(seed).spawn(replicas)
+    if ckpt is not None:
+        check_writable(ckpt, "checkpoint")
 
-    def generator(r: int) -> np.random.Generator:
-        return np.random.Generator(np.random.PCG64(children[r]))
+    def generator(r: int) -> np.random.Generator:  # = SeedSequence(seed).spawn(replicas)[r]
+        return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(r,))))
 
     slots: list = [None] * replicas
     if resume and ckpt is not None and ckpt.exists():
-        for r, (code, part) in enumerate(_read_checkpoint(ckpt, config)):
-            if code == _FINISHED:
+        for r, (code, part) in enumerate(checkpoints.read(ckpt, config, _layout(setup))):
+            if code == checkpoints.FINISHED:
                 slots[r] = part
-            elif code == _RUNNING:
-                slots[r] = _Replica(setup, generator(r), part)
+            elif code == checkpoints.RUNNING:
+                try:
+                    slots[r] = _Replica(setup, generator(r), part)
+                except ValueError as error:
+                    raise ValueError(f"checkpoint {ckpt}: replica {r + 1}: {error}; delete it "
+                                     "to start afresh") from None
     steps = setup.targets.size - 1
     start = time.perf_counter()
     last_save = start
