@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import os
+import re
+
 import pytest
 
-from granmix_sym.scenes import SceneError, parse, run
+from granmix_sym.scenes import SceneError, load, parse, run
 from granmix_sym.scenes.cli import main
 
 GOOD = """\
@@ -92,3 +95,122 @@ def test_cli_exits_2_with_the_error_on_stderr(tmp_path, capsys):
     assert f"{path}:14: key sweep[1].range:" in err
     assert main([str(tmp_path / "missing.toml")]) == 2
     assert "cannot read scene file" in capsys.readouterr().err
+
+
+# --- issue 14, class 3: nothing written outside the output directory ------------------------
+
+FIGURE = '[figure]\nx = "alpha"\n'
+
+
+@pytest.mark.parametrize("text,line,key,message", [
+    (edit('name = "t"', 'name = "../../X"'), 1, "name", "has a directory part"),
+    (edit('name = "t"', 'name = "/abs/X"'), 1, "name", "has a directory part"),
+    (edit('name = "t"', 'name = "sub\\\\X"'), 1, "name", "has a directory part"),
+    (edit('name = "t"', 'name = ""'), 1, "name", "is empty"),
+    (edit('name = "t"', 'name = ".hidden"'), 1, "name", "starts with '.'"),
+    (edit('name = "t"', 'name = ".."'), 1, "name", "starts with '.'"),
+    (edit('name = "t"', 'name = "a\\u0000b"'), 1, "name", "control character"),
+    (edit('name = "t"', f'name = "{"x" * 201}"'), 1, "name", "longer than 200 bytes"),
+    (GOOD + FIGURE + 'file = "../../X.png"\n', 17, "figure.file", "has a directory part"),
+    (GOOD + FIGURE + 'file = "/abs/X.png"\n', 17, "figure.file", "has a directory part"),
+    (GOOD + FIGURE + 'file = ".png"\n', 17, "figure.file", "starts with '.'"),
+    (GOOD + FIGURE + 'file = ""\n', 17, "figure.file", "is empty"),
+    (GOOD + FIGURE + 'file = "plot.xlsx"\n', 17, "figure.file", "must end in one of .png"),
+])
+def test_names_and_file_names_must_stay_in_the_output_directory(text, line, key, message):
+    with pytest.raises(SceneError) as info:
+        parse(text, source="t.toml")
+    assert str(info.value).startswith(f"t.toml:{line}: key {key}:"), str(info.value)
+    assert message in str(info.value)
+
+
+def test_default_name_from_a_hidden_scene_file_is_refused_plain_names_pass(tmp_path):
+    path = tmp_path / ".toml"
+    path.write_text(GOOD.replace('name = "t"\n', ""))
+    with pytest.raises(SceneError, match=r"key name: name \(default: the scene file's name\) "
+                                         r"'.toml' starts with '.'"):
+        load(path)
+    scene = parse(edit('name = "t"', 'name = "fig 3, v2 (final)"') + FIGURE
+                  + 'file = "fig3.PDF"\n', source="t.toml")
+    assert scene.name == "fig 3, v2 (final)" and scene.figure.file == "fig3.PDF"
+
+
+@pytest.mark.parametrize("name,figure", [("../../X", None), ("/ABS/X", None), ("", None),
+                                         ("t", "../../X.png"), ("t", "/ABS/X.png")])
+def test_cli_writes_nothing_outside_out(tmp_path, capsys, name, figure):
+    root = tmp_path / "root"
+    out = root / "a" / "b" / "out"
+    text = edit('name = "t"', f'name = "{name.replace("/ABS", str(tmp_path / "abs"))}"')
+    if figure:
+        text += FIGURE + f'file = "{figure.replace("/ABS", str(tmp_path / "abs"))}"\n'
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    assert main([str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{path}:" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]  # nothing written at all
+
+
+@pytest.mark.parametrize("out,needle", [("a_file", "a_file is not a directory"),
+                                        ("a_file/sub/dir", "a_file is not a directory"),
+                                        ("/proc/granmix", "cannot create files in /proc")])
+def test_out_that_cannot_be_written_exits_2_before_the_run(tmp_path, monkeypatch, capsys, out,
+                                                           needle):
+    if out.startswith("/proc") and not os.path.isdir("/proc"):
+        pytest.skip("no /proc")
+    from granmix_sym.scenes import cli
+
+    (tmp_path / "a_file").write_text("x")
+    path = tmp_path / "s.toml"
+    path.write_text(GOOD)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(cli, "run", lambda *a, **k: pytest.fail("the scene ran"))
+    assert main([str(path), "--out", out]) == 2
+    err = capsys.readouterr().err
+    assert err == f"error: --out {out}: {needle}\n" or (needle in err and err.count("\n") == 1)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "s.toml"]
+
+
+def test_scene_directory_that_cannot_be_written_names_its_key(tmp_path, capsys):
+    (tmp_path / "a_file").write_text("x")
+    path = tmp_path / "s.toml"
+    path.write_text(GOOD + f'[output]\ndirectory = "{tmp_path / "a_file" / "d"}"\n')
+    assert main([str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:16: key output.directory:" in err and "is not a directory" in err
+
+
+# --- issue 14, class 4: sweeps too large for the machine are refused when read ---------------
+
+@pytest.mark.parametrize("num", [10**10, 10**12])
+def test_an_axis_too_large_is_refused_before_allocating(num):
+    with pytest.raises(SceneError) as info:
+        parse(edit("num = 5", f"num = {num}"), source="t.toml")
+    assert str(info.value).startswith("t.toml:14: key sweep[1].range:"), str(info.value)
+    assert f"range.num = {num} points need about" in str(info.value)
+    assert "of memory" in str(info.value) and "available" in str(info.value)
+
+
+@pytest.mark.parametrize("num", [10**5, 10**6])
+def test_a_cartesian_sweep_too_large_is_refused_with_its_estimate(num):
+    text = edit("num = 5", f"num = {num}") + (
+        f'\n[[sweep]]\nname = "m"\nparameter = "masses[1]"\n'
+        f'logrange = {{ start = 1.0, stop = 10.0, num = {num} }}\n')
+    with pytest.raises(SceneError) as info:
+        parse(text, source="t.toml")
+    message = str(info.value)
+    assert message.startswith("t.toml:11: key sweep:"), message
+    assert f"{num * num} sweep points (1 output each) need about" in message
+    assert re.search(r" TB of memory and [0-9.]+ (hours|days) of computing, more than", message)
+
+
+def test_the_size_limit_is_the_available_memory(monkeypatch):
+    from granmix_sym.dsmc import resources
+
+    text = edit("num = 5", "num = 1000")
+    assert parse(text).sweep.size == 1000
+    monkeypatch.setattr(resources, "available_memory", lambda: 200e3)  # 200 kB
+    with pytest.raises(SceneError, match=r"1000 sweep points \(1 output each\) need about "
+                                         r"704 kB of memory and .* of computing, more than "
+                                         r"the 200 kB available"):
+        parse(text)

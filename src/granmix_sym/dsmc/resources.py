@@ -30,7 +30,7 @@ class Estimate:
     collisions: float
 
     def __str__(self) -> str:
-        return (f"{_bytes(self.bytes)} of memory, {_duration(self.seconds)} "
+        return (f"{format_bytes(self.bytes)} of memory, {format_duration(self.seconds)} "
                 f"({self.collisions:.3g} collisions)")
 
 
@@ -74,22 +74,25 @@ def check(est: Estimate, force: bool) -> None:
         return
     memory = available_memory()
     if memory is not None and est.bytes > memory:
-        raise ValueError(f"this run needs about {est}, more than the {_bytes(memory)} of memory "
-                         "available; use fewer particles or replicas (or force=True / --force)")
+        raise ValueError(f"this run needs about {est}, more than the {format_bytes(memory)} "
+                         "of memory available; use fewer particles or replicas (or force=True "
+                         "/ --force)")
     if est.seconds > MAX_HOURS * 3600.0:
         raise ValueError(f"this run needs about {est}, more than the limit of {MAX_HOURS:g} "
                          "hours; use fewer particles, replicas or collisions per particle "
                          "(or force=True / --force)")
 
 
-def _bytes(value: float) -> str:
+def format_bytes(value: float) -> str:
+    """A number of bytes for a message: 2.3 GB."""
     for unit, size in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
         if value >= size:
             return f"{value / size:.3g} {unit}"
     return f"{value / 1e3:.3g} kB"
 
 
-def _duration(seconds: float) -> str:
+def format_duration(seconds: float) -> str:
+    """A duration for a message: 5 min, 1.2 days."""
     if not math.isfinite(seconds) or seconds >= 86400 * 365:
         return f"{seconds / (86400 * 365):.3g} years"
     for unit, size in (("days", 86400), ("hours", 3600), ("min", 60)):

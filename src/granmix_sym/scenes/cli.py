@@ -2,13 +2,17 @@
 
 `register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
 ``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
-``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 2 bad scene file.
+``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 1 a file could not
+be written, 2 bad scene file or an output directory that cannot be written (checked before the
+run: every existing part of its path a directory, new files possible in the deepest one).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 from granmix_sym.scenes.errors import SceneError
@@ -50,17 +54,45 @@ def trace_table(result: SceneResult) -> str:
     return "\n".join(lines)
 
 
+def unwritable(directory: Path) -> str | None:
+    """Why files cannot be written into ``directory`` (created if missing), or None: a part of
+    its path that exists and is not a directory, or a deepest existing folder that refuses a
+    new file (probed with a temporary file, removed at once)."""
+    existing = directory
+    while not existing.exists() and existing.parent != existing:
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"{existing} is not a directory"
+    try:
+        fd, probe = tempfile.mkstemp(dir=existing, prefix=".granmix-probe-")
+    except OSError as error:
+        return f"cannot create files in {existing} ({error.strerror})"
+    os.close(fd)
+    os.unlink(probe)
+    return None
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Run the subcommand for parsed arguments; returns the exit code."""
     try:
         scene = load(args.scene)
+        directory = args.out or Path(scene.directory)
+        problem = unwritable(directory)
+        if problem is not None and args.out is not None:
+            print(f"error: --out {args.out}: {problem}", file=sys.stderr)
+            return 2
+        if problem is not None:
+            raise scene.error(f"output directory {directory}: {problem}", ("output", "directory"))
         result = run(scene, dask=args.dask)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    directory = args.out or Path(scene.directory)
-    paths = write(result, directory, tuple(args.formats) if args.formats else None,
-                  figure=not args.no_figure)
+    try:
+        paths = write(result, directory, tuple(args.formats) if args.formats else None,
+                      figure=not args.no_figure)
+    except OSError as error:
+        print(f"error: cannot write into {directory}: {error}", file=sys.stderr)
+        return 1
     if not args.quiet:
         print(f"scene {scene.name}: {result.scene.sweep.size} sweep points")
         print(trace_table(result))

@@ -12,7 +12,7 @@ import numpy as np
 
 from granmix_sym.mixture import Mixture
 from granmix_sym.scenes import expressions
-from granmix_sym.scenes.errors import KeyPath, SceneError
+from granmix_sym.scenes.errors import KeyPath, SceneError, locate
 from granmix_sym.scenes.graph import QUANTITIES, node_name, split_name
 from granmix_sym.scenes.sweep import Axis, BaseMixture, Sweep, axis_values, parse_path
 
@@ -28,6 +28,9 @@ _FIGURE = {"x", "quantities", "file", "relative_to", "logx", "title"}
 _DSMC = {"particles", "collisions_per_particle", "replicas", "seed", "substep",
          "sample_every", "backend"}
 _RUN = {"chunk_size", "kernels", "trace_memory"}
+FIGURE_SUFFIXES = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff",
+                   "webp", "pgf")
+MAX_NAME_BYTES = 200  # file names of the outputs: NAME.csv etc. (file systems: 255 bytes)
 
 
 @dataclass(frozen=True)
@@ -123,9 +126,38 @@ def _get(table: dict, name: str, kind, key: KeyPath, default=None, required: boo
     return value
 
 
+def plain_file_name(value: str, what: str) -> str:
+    """``value`` if it is a plain file name: not empty, no directory part (/ or \\), not
+    hidden or . or .. (no leading dot), no control characters, at most MAX_NAME_BYTES bytes;
+    else ValueError saying why. Files named so stay inside the output directory."""
+    if not value:
+        problem = "is empty"
+    elif "/" in value or "\\" in value:
+        problem = "has a directory part (/ or \\)"
+    elif value.startswith("."):
+        problem = "starts with '.' (a hidden file, or . or ..)"
+    elif any(ord(c) < 32 or ord(c) == 127 for c in value):
+        problem = "holds a control character"
+    elif len(value.encode("utf-8", "surrogatepass")) > MAX_NAME_BYTES:
+        problem = f"is longer than {MAX_NAME_BYTES} bytes"
+    else:
+        return value
+    raise ValueError(f"{what} {value!r} {problem}; it must be a plain file name, written "
+                     "inside the output directory")
+
+
+def _name(doc: dict, default_name: str) -> str:
+    name = _get(doc, "name", str, (), default_name)
+    what = "name" if "name" in doc else "name (default: the scene file's name)"
+    try:
+        return plain_file_name(name, what)
+    except ValueError as error:
+        raise SceneError(str(error), key=("name",)) from None
+
+
 def _scene(doc: dict, text: str, source: str, default_name: str) -> Scene:
     _check_keys(doc, _TOP, ())
-    name = _get(doc, "name", str, (), default_name)
+    name = _name(doc, default_name)
     mixture_table = _get(doc, "mixture", dict, (), required=True)
     base = _base_mixture(mixture_table)
     combine = _get(doc, "combine", str, (), "cartesian")
@@ -136,6 +168,10 @@ def _scene(doc: dict, text: str, source: str, default_name: str) -> Scene:
     sweep = Sweep(axes, combine)
     dilute = base.phi == 0.0 and not any(_sets_phi(a) for a in axes)
     outputs = _outputs(doc, base.s, dilute)
+    try:
+        sweep.check_size(len(outputs), base.s)
+    except ValueError as error:
+        raise SceneError(str(error), key=("sweep",), line=locate(text, ("sweep", 0))) from None
     output = _get(doc, "output", dict, (), {})
     _check_keys(output, _OUTPUT, ("output",))
     formats = tuple(_get(output, "formats", list, ("output",), ["csv", "json"]))
@@ -296,10 +332,23 @@ def _figure(doc: dict, sweep: Sweep, outputs: tuple[str, ...], name: str) -> Fig
                      for k, q in enumerate(quantities))
     relative = _get(table, "relative_to", (int, float), key)
     return FigureSpec(
-        x=x, quantities=resolved, file=_get(table, "file", str, key, f"{name}.png"),
+        x=x, quantities=resolved, file=_figure_file(table, name),
         relative_to=None if relative is None else float(relative),
         logx=_get(table, "logx", bool, key, False), title=_get(table, "title", str, key, ""),
     )
+
+
+def _figure_file(table: dict, name: str) -> str:
+    file = _get(table, "file", str, ("figure",), f"{name}.png")
+    try:
+        plain_file_name(file, "file")
+    except ValueError as error:
+        raise SceneError(str(error), key=("figure", "file")) from None
+    suffix = file.rpartition(".")[2].lower() if "." in file else ""
+    if suffix not in FIGURE_SUFFIXES:
+        raise SceneError(f"file {file!r} must end in one of "
+                         f"{', '.join('.' + s for s in FIGURE_SUFFIXES)}", key=("figure", "file"))
+    return file
 
 
 def _match_output(q, outputs: tuple[str, ...], key: KeyPath) -> str:

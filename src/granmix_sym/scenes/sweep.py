@@ -7,6 +7,10 @@ may set further parameters to expressions of the axis names (``set``), e.g. a di
 axis r with fractions[1] = "1/(1 + r**3)". A scene's sweep points are numbered in C order of
 the axes (Cartesian) or along the common axis (zip); :func:`chunk` builds the mixture
 parameters of a range of points.
+
+Size. A scene holds its results for every point at once (and writes them as text), so a sweep
+whose estimate (:meth:`Sweep.estimate`) exceeds the memory available on this machine is refused
+when the scene is read, before anything is allocated (docs/scenes.md, "Limits").
 """
 
 from __future__ import annotations
@@ -17,10 +21,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from granmix_sym.dsmc import resources
 from granmix_sym.mixture import Mixture
 from granmix_sym.scenes import expressions
 
 FIELDS = ("masses", "diameters", "fractions", "alpha", "phi")
+VALUE_BYTES = 64
+"""Memory per value of a sweep point: the result array, its flattened copy and its text."""
+OUTPUT_SECONDS = 2e-6
+"""Time per output and sweep point (measured 0.6-1.7 us, bench/REPORT.md; DSMC outputs run
+one simulation per point instead, docs/dsmc.md)."""
 _PATH = re.compile(r"^(masses|diameters|fractions|alpha|phi)(?:\[\s*(\d+)\s*(?:,\s*(\d+)\s*)?\])?$")
 
 
@@ -84,6 +94,7 @@ def axis_values(spec: dict) -> np.ndarray:
     num = bounds["num"]
     if isinstance(num, bool) or not isinstance(num, int) or num < 1:
         raise ValueError(f"{kind}.num must be an integer >= 1, got {num!r}")
+    _check_memory(num * (8 + VALUE_BYTES), f"{kind}.num = {num} points")
     start, stop = float(bounds["start"]), float(bounds["stop"])
     if kind == "logrange":
         if start <= 0 or stop <= 0:
@@ -113,6 +124,21 @@ class Sweep:
         """Number of sweep points."""
         return math.prod(self.shape)
 
+    def estimate(self, outputs: int, s: int) -> tuple[float, float]:
+        """(bytes, seconds) of a scene computing ``outputs`` outputs of a mixture of ``s``
+        species over this sweep: at most max(s^2, 4s + 2, 6) values per output and point
+        (D and chi are s x s, dsmc has 4s + 2 fields, integrals 6) plus the axis values."""
+        values = len(self.axes) + outputs * max(s * s, 4 * s + 2, 6)
+        return (float(self.size) * values * VALUE_BYTES,
+                float(self.size) * outputs * OUTPUT_SECONDS)
+
+    def check_size(self, outputs: int, s: int) -> None:
+        """ValueError giving the estimate when the sweep does not fit the available memory."""
+        memory, seconds = self.estimate(outputs, s)
+        plural = "s" if outputs != 1 else ""
+        _check_memory(memory, f"{self.size} sweep points ({outputs} output{plural} each)",
+                      f" and {resources.format_duration(seconds)} of computing")
+
     def axis_arrays(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """name -> the axis value at each of the points start..stop-1."""
         points = np.arange(start, stop)
@@ -120,6 +146,14 @@ class Sweep:
             return {a.name: a.values[points] for a in self.axes}
         index = np.unravel_index(points, self.shape) if self.axes else ()
         return {a.name: a.values[i] for a, i in zip(self.axes, index, strict=True)}
+
+
+def _check_memory(needed: float, what: str, more: str = "") -> None:
+    available = resources.available_memory()
+    if available is not None and needed > available:
+        raise ValueError(f"{what} need about {resources.format_bytes(needed)} of memory{more}, "
+                         f"more than the {resources.format_bytes(available)} available; "
+                         "use fewer points (or split the sweep into several scenes)")
 
 
 @dataclass(frozen=True)
