@@ -43,7 +43,12 @@ from granmix_sym.dsmc import checkpoint as checkpoints
 from granmix_sym.dsmc.collide import SUPPORTED_DIMS, PairTypes, substep, unit_ball_volume
 from granmix_sym.dsmc.observables import flow_velocity, species_moments
 from granmix_sym.dsmc.result import DsmcResult
-from granmix_sym.dsmc.storage import check_writable, from_json_array, to_json_array
+from granmix_sym.dsmc.storage import (
+    check_writable,
+    from_json_array,
+    remove_stale_temporaries,
+    to_json_array,
+)
 from granmix_sym.mixture import Mixture
 
 MAX_CANDIDATE_FRACTION = 0.5  # at most this fraction of a species is a candidate per sub-step
@@ -502,6 +507,7 @@ def simulate(
     ckpt = Path(checkpoint) if checkpoint is not None else None
     if ckpt is not None:
         check_writable(ckpt, "checkpoint")
+        remove_stale_temporaries(ckpt)
 
     def generator(r: int) -> np.random.Generator:  # = SeedSequence(seed).spawn(replicas)[r]
         return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(r,))))
