@@ -303,6 +303,18 @@ def test_absent_species_and_extreme_ratios_exit_2(argv, needle):
     _one_error_line(err, needle)
 
 
+@pytest.mark.parametrize("extra,needle", [
+    (["--collisions-per-particle", "1e308"], "must be <= 1e+07 samples"),  # OverflowError
+    (["--collisions-per-particle", "1e12"], "must be <= 1e+07 samples"),  # MemoryError
+    (["--output", "x" * 300], "File name too long"),  # OSError after the run
+    (["--output", "x" * 300 + "/run.npz"], "File name too long"),
+])
+def test_more_bad_arguments_exit_2_before_the_run(extra, needle):
+    code, out, err = _cli(*ARGS, *extra, timeout=60)
+    assert code == 2 and out == ""
+    _one_error_line(err, needle)
+
+
 def test_simulate_refuses_an_absent_species():
     with pytest.raises(ValueError, match="fractions: x_1 = 0"):
         simulate(Mixture([1.0, 1.0], [1.0, 1.0], [0.0, 1.0], 0.8), particles=100)

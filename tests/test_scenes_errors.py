@@ -153,7 +153,8 @@ def test_cli_writes_nothing_outside_out(tmp_path, capsys, name, figure):
 
 @pytest.mark.parametrize("out,needle", [("a_file", "a_file is not a directory"),
                                         ("a_file/sub/dir", "a_file is not a directory"),
-                                        ("/proc/granmix", "cannot create files in /proc")])
+                                        ("/proc/granmix", "cannot create files in /proc"),
+                                        ("x" * 300 + "/d", "File name too long")])
 def test_out_that_cannot_be_written_exits_2_before_the_run(tmp_path, monkeypatch, capsys, out,
                                                            needle):
     if out.startswith("/proc") and not os.path.isdir("/proc"):

@@ -62,6 +62,9 @@ MAX_MASS_RATIO = 1e8
 """Largest m_max/m_min: beyond it a heavy and a light species hardly exchange energy (mu_ij
 mu_ji ~ m_min/m_max per collision), so no run reaches their stationary state."""
 MAX_DIAMETER_RATIO = 1e4
+MAX_SAMPLES = 10**7
+"""Most samples of a run (collisions_per_particle / sample_every): the time series are held
+in memory (and checked against it by the estimate, which needs them counted first)."""
 """Largest sigma_max/sigma_min (collision rates span its (d-1)-th power)."""
 
 
@@ -177,6 +180,9 @@ def _make_setup(given, particles, collisions_per_particle, T0, substep_, sample_
         substep_ = DEFAULT_SUBSTEP[backend]
     substep_ = _check_positive("substep", substep_, 0.5)
     sample_every = _check_positive("sample_every", sample_every)
+    if cpp / sample_every > MAX_SAMPLES:
+        raise ValueError(f"collisions_per_particle / sample_every must be <= {MAX_SAMPLES:g} "
+                         f"samples, got {cpp:g} / {sample_every:g}")
     counts = species_counts(mixture.fractions, particles)
     if counts.min() < 2:
         i = int(np.argmin(counts))

@@ -62,22 +62,21 @@ def check_writable(path: str | os.PathLike, what: str) -> Path:
     its folder exists and takes new files, and ``path`` is not a folder. Creates and removes
     the temporary file of :func:`atomic_savez` as the probe."""
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"{what} {path} is a directory; give a file name")
     parent = path.parent
-    if not parent.exists():
-        raise ValueError(f"{what} {path}: directory {parent} does not exist")
-    if not parent.is_dir():
-        raise ValueError(f"{what} {path}: {parent} is not a directory")
-    probe = temporary_path(path)
     try:
-        fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        if path.is_dir():
+            raise ValueError(f"{what} {path} is a directory; give a file name")
+        if not parent.exists():
+            raise ValueError(f"{what} {path}: directory {parent} does not exist")
+        if not parent.is_dir():
+            raise ValueError(f"{what} {path}: {parent} is not a directory")
+        fd = os.open(temporary_path(path), os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
     except FileExistsError:  # our own temporary (a write of this process): writable
         return path
-    except OSError as error:
+    except OSError as error:  # no permission, read-only, /proc, name too long, ...
         raise ValueError(f"{what} {path}: cannot write in {parent} ({error.strerror})") from None
     os.close(fd)
-    os.unlink(probe)
+    os.unlink(temporary_path(path))
     return path
 
 

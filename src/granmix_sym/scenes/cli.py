@@ -59,13 +59,13 @@ def unwritable(directory: Path) -> str | None:
     its path that exists and is not a directory, or a deepest existing folder that refuses a
     new file (probed with a temporary file, removed at once)."""
     existing = directory
-    while not existing.exists() and existing.parent != existing:
-        existing = existing.parent
-    if not existing.is_dir():
-        return f"{existing} is not a directory"
     try:
+        while not existing.exists() and existing.parent != existing:
+            existing = existing.parent
+        if not existing.is_dir():
+            return f"{existing} is not a directory"
         fd, probe = tempfile.mkstemp(dir=existing, prefix=".granmix-probe-")
-    except OSError as error:
+    except OSError as error:  # no permission, read-only, /proc, name too long, ...
         return f"cannot create files in {existing} ({error.strerror})"
     os.close(fd)
     os.unlink(probe)
