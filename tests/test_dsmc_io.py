@@ -207,12 +207,17 @@ def test_temporaries_of_killed_runs_are_removed_live_ones_kept(tmp_path):
         sleeper.wait()
 
 
-def test_a_result_save_removes_stale_temporaries(tmp_path):
+def test_a_result_save_removes_stale_temporaries_load_names_bad_files(tmp_path):
     res = simulate(MIX, **SMALL, backend="numpy")
     stale = temporary_path(tmp_path / "r.npz", _dead_pid())
     stale.write_bytes(b"")
     res.save(tmp_path / "r.npz")
     assert not stale.exists() and DsmcResult.load(tmp_path / "r.npz").collisions == res.collisions
+    for content, needle in ((b"", "not a readable .npz file"),
+                            ({"gamma": np.ones(3)}, r"not a DSMC result \(collisions_per_particle")):
+        _write(tmp_path / "bad.npz", content, b"")
+        with pytest.raises(ValueError, match=needle):
+            DsmcResult.load(tmp_path / "bad.npz")
 
 
 # --- runs out of reach are refused up front, with their estimate ---------------------------

@@ -108,8 +108,12 @@ class DsmcResult:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> DsmcResult:
-        """Read a result written by :meth:`save`."""
+        """Read a result written by :meth:`save` (ValueError naming the file otherwise)."""
         data = load_npz(path)
+        missing = [k for k in (*SERIES, "config", "counts", "collisions", "wall_time_s")
+                   if k not in data]
+        if missing:
+            raise ValueError(f"{path} is not a DSMC result ({', '.join(missing)} missing)")
         return cls(
             config=from_json_array(data["config"]),
             counts=data["counts"],
