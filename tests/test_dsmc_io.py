@@ -111,6 +111,10 @@ def _bad_checkpoints(data: dict) -> dict[str, object]:
         "particle array 2-d swapped": _edit(data, r1_u=np.ascontiguousarray(u.T)),
         "non-finite velocity": _edit(data, r1_u=np.where(np.arange(u.size).reshape(u.shape) == 7,
                                                          np.nan, u)),
+        "velocities scaled by 1e150": _edit(data, r1_u=u * 1e150),  # the kernel looped
+        "velocities scaled by 1e-150": _edit(data, r1_u=u * 1e-150),
+        "velocities all zero": _edit(data, r1_u=np.zeros_like(u)),
+        "omega_max huge": _edit(data, r1_omega_max=data["r1_omega_max"] * 1e150),
         "omega_max zero": _edit(data, r1_omega_max=np.zeros_like(data["r1_omega_max"])),
         "omega_max wrong length": _edit(data, r1_omega_max=data["r1_omega_max"][:1]),
         "status out of range": _edit(data, status=np.array([2, 5])),
@@ -163,7 +167,8 @@ def test_resume_refuses_every_bad_checkpoint_naming_it(tmp_path, backend):
 
 @pytest.mark.parametrize("threads", ["1", "2"])
 @pytest.mark.parametrize("case", ["particle array truncated", "empty", "truncated file",
-                                  "foreign npz", "velocities missing"])
+                                  "foreign npz", "velocities missing",
+                                  "velocities scaled by 1e150"])
 def test_cli_resume_of_a_bad_checkpoint_exits_2_never_crashes_or_hangs(tmp_path, case,
                                                                        threads):
     """The truncated particle array crashed the numba kernel (SIGSEGV, 2 threads) or made it
@@ -214,7 +219,7 @@ def test_a_result_save_removes_stale_temporaries_load_names_bad_files(tmp_path):
     res.save(tmp_path / "r.npz")
     assert not stale.exists() and DsmcResult.load(tmp_path / "r.npz").collisions == res.collisions
     for content, needle in ((b"", "not a readable .npz file"),
-                            ({"gamma": np.ones(3)}, r"not a DSMC result \(collisions_per_particle")):
+                            ({"gamma": np.ones(3)}, r"not a DSMC result \(collisions_per_")):
         _write(tmp_path / "bad.npz", content, b"")
         with pytest.raises(ValueError, match=needle):
             DsmcResult.load(tmp_path / "bad.npz")
@@ -337,3 +342,39 @@ def test_closed_stdout_is_no_traceback(tmp_path):
     assert proc.wait(timeout=120) == 1
     assert "Traceback" not in err and "Error" not in err, err
     assert DsmcResult.load(out).collisions > 0
+
+
+_HUGE_MAJORANT = """
+import numpy as np
+from granmix_sym import Mixture
+from granmix_sym.dsmc import accel
+from granmix_sym.dsmc.collide import PairTypes, substep
+mix = Mixture([2.0, 1.0], [1.0, 1.0], [0.5, 0.5], 0.8)
+counts, offsets = np.array([500, 500]), np.array([0, 500])
+types = PairTypes.build(mix, counts)
+rng = np.random.default_rng(1)
+for omega in (np.full(types.i.size, 1e150), np.full(types.i.size, np.nan)):
+    u = rng.normal(size=(1000, 3))
+    carry = np.zeros(types.i.size)
+    try:
+        if "{backend}" == "numpy":
+            mark = np.full(1000, np.iinfo(np.int64).max, np.int64)
+            substep(u, offsets, counts, types, omega, carry, 0.01, rng, mark)
+        else:
+            accel.advance(u, offsets, counts, types.i, types.j, types.weight, types.rate,
+                          types.alpha, types.mu_ij, types.m_red, omega, carry, 0.01, 10.0, 0,
+                          accel.seed_state(rng), 1.0, np.zeros(1000, np.uint8), 1.0)
+    except ValueError as error:
+        assert "dtau too long" in str(error)
+    else:
+        raise SystemExit("no error")
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_majorant_past_int64_raises_instead_of_looping(backend):
+    """rate omega_max dtau past 2^63 (or NaN) turned into a negative candidate count: no
+    candidates, no collisions, a loop for ever (the kernel ignores SIGTERM)."""
+    proc = subprocess.run([sys.executable, "-c", _HUGE_MAJORANT.replace("{backend}", backend)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr + proc.stdout

@@ -106,6 +106,9 @@ if AVAILABLE:
             need[:] = 0
             for t in range(ntypes):
                 expected = rate[t] * omega_max[t] * dtau + carry[t]
+                if not expected <= min(counts[ti[t]], counts[tj[t]]):  # also NaN: no int()
+                    raise ValueError("dtau too long: a sub-step needs more candidates than "
+                                     "particles")
                 m_t[t] = int(math.floor(expected))
                 carry[t] = expected - m_t[t]
                 need[ti[t]] += m_t[t]

@@ -169,6 +169,8 @@ def substep(
     Returns (number of collisions, total energy change of Eq. 2.4.2).
     """
     expected = types.rate * omega_max * dtau + carry
+    if not np.all(expected <= np.minimum(counts[types.i], counts[types.j])):  # also NaN
+        raise ValueError("dtau too long: a sub-step would need more candidates than particles")
     m_t = np.floor(expected).astype(np.int64)
     carry[:] = expected - m_t
     s = counts.size

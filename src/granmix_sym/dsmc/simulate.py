@@ -285,7 +285,8 @@ class _Replica:
 
     def _restore(self, state: dict) -> None:
         """Continue from a checkpoint's state (validated by checkpoint.read); ValueError if
-        its sub-step would draw more candidates than a species has particles."""
+        its sub-step would draw more candidates than a species has particles or its velocities
+        do not have the saved temperature."""
         for name in self._ARRAYS:
             setattr(self, name, np.array(state[name]))
         for name, value in from_json_array(state["scalars"]).items():
@@ -296,6 +297,13 @@ class _Replica:
         if self.dtau > self._longest_substep() * (1.0 + 1e-9):
             raise ValueError(f"sub-step dtau = {self.dtau!r} exceeds its limit "
                              f"{self._longest_substep()!r} for the saved omega_max")
+        st = self.setup
+        m = np.repeat(st.mixture.masses, st.counts)[:, None]
+        c = self.u - np.sum(m * self.u, axis=0) / np.sum(m)  # peculiar velocities
+        temp = float(np.sum(m * c * c) / (st.n * st.mixture.d))  # T = sum m |c|^2 / (d N)
+        if not abs(temp - self.temp) <= 1e-8 * self.temp:
+            raise ValueError(f"the velocities have temperature {temp!r}, the saved one is "
+                             f"{self.temp!r}")
 
     def series(self) -> dict:
         """The finished replica's time series and collision count."""
