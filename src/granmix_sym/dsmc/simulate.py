@@ -62,10 +62,10 @@ MAX_MASS_RATIO = 1e8
 """Largest m_max/m_min: beyond it a heavy and a light species hardly exchange energy (mu_ij
 mu_ji ~ m_min/m_max per collision), so no run reaches their stationary state."""
 MAX_DIAMETER_RATIO = 1e4
+"""Largest sigma_max/sigma_min (collision rates span its (d-1)-th power)."""
 MAX_SAMPLES = 10**7
 """Most samples of a run (collisions_per_particle / sample_every): the time series are held
 in memory (and checked against it by the estimate, which needs them counted first)."""
-"""Largest sigma_max/sigma_min (collision rates span its (d-1)-th power)."""
 
 
 def species_counts(fractions: np.ndarray, particles: int) -> np.ndarray:
