@@ -1,11 +1,12 @@
 """granmix_sym: kinetic theory of polydisperse granular mixtures (runtime; no SymPy)."""
 
+from granmix_sym.clib import c_include_dir, c_library
 from granmix_sym.hcs import HCSResult, hcs
 from granmix_sym.mixture import Mixture
 from granmix_sym.transport import bulk_viscosity, diffusion, shear_viscosity, tracer_diffusion
 
 __all__ = [
-    "HCSResult", "Mixture", "bulk_viscosity", "diffusion", "hcs", "shear_viscosity",
-    "tracer_diffusion",
+    "HCSResult", "Mixture", "bulk_viscosity", "c_include_dir", "c_library", "diffusion", "hcs",
+    "shear_viscosity", "tracer_diffusion",
 ]
 __version__ = "0.1.0"

@@ -138,6 +138,7 @@ def build_kernel(
     """Derive, plan (CSE) and render one kernel, and its variants specialised to the
     dimensions ``specialise`` when d is one of its scalar inputs; timings go to the report."""
     from granmix_sym.codegen import render
+    from granmix_sym.codegen.c_render import c_texts
     from granmix_sym.codegen.specialise import has_dimension
     from granmix_sym.codegen.specialise import specialise as substitute_d
 
@@ -156,11 +157,14 @@ def build_kernel(
         ),
     }
     rendered = time.perf_counter()
+    variants = []
     for d in dims:
         variant = substitute_d(derivation, d)
+        variants.append((d, variant, render.plan_kernel(variant)))
         texts[f"{variant.name}.py"] = render.numpy_source(
-            variant, source=source, input_hash=input_hash
+            variant, source=source, input_hash=input_hash, plan=variants[-1][2]
         )
+    texts |= c_texts(derivation, plan, variants, source=source, input_hash=input_hash)
     specialised = time.perf_counter()
     entry = KernelEntry(
         name=derivation.name,

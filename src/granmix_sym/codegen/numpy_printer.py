@@ -78,10 +78,15 @@ class _KernelPrinting:
 
     def parenthesize(self, item: sp.Basic, level: float, strict: bool = False) -> str:
         """Like SymPy's, but knows that a power may print as a product or a quotient."""
-        prec = _precedence(item)
+        prec = self._text_precedence(item)
         if prec < level or (not strict and prec <= level):
             return f"({self._print(item)})"
         return self._print(item)
+
+    @staticmethod
+    def _text_precedence(expr: sp.Basic) -> int:
+        """Precedence of the text this printer emits for ``expr``."""
+        return _precedence(expr)
 
 
 def _is_dyadic(expr: sp.Rational) -> bool:

@@ -6,10 +6,12 @@ that fit the CPU cache). "maxwellian" uses zeta_i^(0) of Eq. 3.18 (a2 = 0); "son
 "sonine-3.24" use zeta_i* of Eq. 3.17 with the a2 of the linear systems Eq. 3.21 / Eq. 3.24,
 solved self-consistently (warm-started from the Maxwellian solution).
 
-Backends: "numpy" (newton.py, vectorised over the batch) and "compiled" (compiled.py, the same
-iteration per mixture in machine code, needs numba); "auto" takes the compiled one for batches
-of at least COMPILED_MIN_BATCH mixtures when numba is installed. Both converge to the same
-tolerance and agree to rounding (tests/test_hcs_compiled.py).
+Backends: "numpy" (newton.py, vectorised over the batch), "c" (c_backend.py, the same
+iteration per mixture in the C library built at install) and "compiled" (compiled.py, the same
+in numba, needs numba); "auto" takes "c" whenever the library is built, else the compiled one
+for batches of at least COMPILED_MIN_BATCH mixtures when numba is installed, else "numpy". All
+converge to the same tolerance and agree to rounding (tests/test_hcs_c.py,
+tests/test_hcs_compiled.py).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from types import ModuleType
 
 import numpy as np
 
-from granmix_sym.hcs import newton
+from granmix_sym.hcs import c_backend, newton
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
@@ -31,7 +33,7 @@ from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import threads
 
 APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
-BACKENDS = ("auto", "numpy", "compiled")
+BACKENDS = ("auto", "numpy", "c", "compiled")
 COMPILED_MIN_BATCH = 4096
 """Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
 costs more than it saves)."""
@@ -46,8 +48,11 @@ WARM_START_TOL = 1e-3
 
 
 def auto_backend(n: int) -> str:
-    """The backend "auto" takes for a batch of n mixtures: "compiled" for n >=
-    COMPILED_MIN_BATCH when numba is installed, else "numpy"."""
+    """The backend "auto" takes for a batch of n mixtures: "c" when the C library is built
+    (faster than NumPy at any batch size, no compilation at run time), else "compiled" for
+    n >= COMPILED_MIN_BATCH when numba is installed, else "numpy"."""
+    if c_backend.AVAILABLE:
+        return "c"
     return "compiled" if COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH else "numpy"
 
 
@@ -58,7 +63,7 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
     mixture: a :class:`~granmix_sym.Mixture`, possibly with batch dimensions (...), solved in
     one vectorised call. approximation: "maxwellian" (a2 = 0, zeta_i^(0) of Eq. 3.18),
     "sonine-3.21" or "sonine-3.24" (a2 from Eq. 3.21 or Eq. 3.24 fed back into zeta_i* of
-    Eq. 3.17). backend: "auto", "numpy" or "compiled" (module docstring). Returns an
+    Eq. 3.17). backend: "auto", "numpy", "c" or "compiled" (module docstring). Returns an
     :class:`~granmix_sym.hcs.result.HCSResult`; every element has converged to a relative
     residual <= 1e-13 or is flagged converged=False with a reason.
     """
@@ -70,9 +75,17 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "compiled" and not COMPILED_AVAILABLE:
         raise ValueError("backend 'compiled' needs numba: pip install granmix_sym[fast]")
+    if backend == "c" and not c_backend.AVAILABLE:
+        raise ValueError("backend 'c' needs the C library, which this install did not build "
+                         "(no C compiler when granmix_sym was installed)")
     batch, s = mixture.batch_shape, mixture.s
     n = math.prod(batch)
-    use_compiled = (auto_backend(n) if backend == "auto" else backend) == "compiled"
+    chosen = auto_backend(n) if backend == "auto" else backend
+    if chosen == "c" and s > c_backend.MAX_SPECIES:
+        if backend == "c":
+            raise ValueError(f"backend 'c' solves mixtures of s <= {c_backend.MAX_SPECIES} "
+                             f"species, got s = {s}")
+        chosen = "numpy"
     flat = (
         mixture.masses.reshape(n, s),
         mixture.diameters.reshape(n, s),
@@ -89,13 +102,13 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
     def solve_rows(start: int) -> None:
         rows = slice(start, start + chunk)
         problem = build(*(a[rows] for a in flat), mixture.d)
-        for name, value in _solve_chunk(problem, approximation, use_compiled).items():
+        for name, value in _solve_chunk(problem, approximation, chosen).items():
             fields[name][rows] = value.T
 
     starts = range(0, n, chunk)
-    workers = threads() if use_compiled else 1
+    workers = threads() if chosen != "numpy" else 1
     if workers > 1 and len(starts) > 1:
-        # the compiled loop releases the GIL: chunks in parallel (disjoint rows of fields)
+        # the C and compiled loops release the GIL: chunks in parallel (disjoint rows)
         with ThreadPoolExecutor(min(workers, len(starts))) as pool:
             list(pool.map(solve_rows, starts))
     else:
@@ -110,11 +123,11 @@ def _compiled() -> ModuleType:
     return importlib.import_module("granmix_sym.hcs.compiled")
 
 
-def _solve_chunk(problem: Problem, approximation: str,
-                 use_compiled: bool) -> dict[str, np.ndarray]:
-    if use_compiled:
-        return _finish(problem, _compiled().solve(problem, approximation, MAX_ITERATIONS,
-                                               WARM_START_TOL))
+def _solve_chunk(problem: Problem, approximation: str, backend: str) -> dict[str, np.ndarray]:
+    if backend != "numpy":
+        module = c_backend if backend == "c" else _compiled()
+        return _finish(problem, module.solve(problem, approximation, MAX_ITERATIONS,
+                                             WARM_START_TOL))
     maxwellian = MaxwellianRates(problem)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == "maxwellian":

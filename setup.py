@@ -1,0 +1,24 @@
+"""Build of the C library granmix_sym/_granmix_c (the C HCS solver, include/granmix.h).
+
+Everything else is declared in pyproject.toml. The extension is optional: without a working C
+compiler the install still succeeds and granmix_sym uses its NumPy path
+(granmix_sym.hcs.c_backend.AVAILABLE is then False). The library is loaded with ctypes, not
+imported as a Python module.
+"""
+
+from setuptools import Extension, setup
+
+setup(
+    ext_modules=[
+        Extension(
+            "granmix_sym._granmix_c",
+            sources=["src/granmix_sym/csrc/hcs.c"],
+            include_dirs=["src/granmix_sym/include", "generated/c"],
+            depends=["src/granmix_sym/include/granmix.h", "generated/c/hcs_maxwell.h",
+                     "generated/c/hcs_sonine.h"],
+            extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
+            libraries=["m"],
+            optional=True,
+        )
+    ]
+)

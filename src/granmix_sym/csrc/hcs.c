@@ -1,0 +1,700 @@
+/* The HCS Newton iteration per mixture in C (include/granmix.h documents the interface).
+
+   A port of the NumPy solver of granmix_sym.hcs: the same unknowns y_i = ln gamma_i, cooling
+   rates and Jacobians (rates.py, from the generated kernels of generated/c/, Eqs. 3.17-3.24),
+   merit function, step cap, Armijo backtracking, stopping tests and statuses (newton.py), the
+   same closed-form / Gauss-Jordan inverses (linalg.py), and for granmix_hcs the problem set-up
+   and normalisation of problem.py and solve.py. Results agree with the NumPy path to rounding
+   (tests/test_hcs_c.py): the floating-point operations are the same, their grouping differs
+   in places (NumPy sums species-first over whole batches).
+
+   No global state, no allocation: every buffer is a slice of the caller's workspace. */
+#include "granmix.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#include "hcs_maxwell.h"
+#include "hcs_sonine.h"
+
+/* newton.py's constants */
+#define RESIDUAL_TOL 1e-13
+#define STEP_RTOL 1e-14
+#define STEP_MAX 2.0
+#define ARMIJO 1e-4
+#define MAX_HALVINGS 30
+#define DAMPED 0.1
+#define MAX_DAMPED 8
+
+#define FRACTION_TOL 1e-12 /* granmix_sym.Mixture: sum_i x_i = 1 within this */
+
+static inline double max2(double a, double b) { return b > a ? b : a; } /* Python's max */
+
+/* Partner j of cross pair p of species i (pairs i-major, j ascending, j != i). */
+static inline int partner(int i, int p, int s)
+{
+    int j = p - i * (s - 1);
+    return j >= i ? j + 1 : j;
+}
+
+static inline void maxwell_pair(double ti, double tj, double q, double eps, int d, double *out)
+{
+    if (d == 3)
+        granmix_hcs_maxwell_d3(ti, tj, q, eps, out);
+    else if (d == 2)
+        granmix_hcs_maxwell_d2(ti, tj, q, eps, out);
+    else
+        granmix_hcs_maxwell(ti, tj, q, eps, (double)d, out);
+}
+
+static inline void sonine_pair(double ti, double tj, double q, double eps, int d, double *out)
+{
+    if (d == 3)
+        granmix_hcs_sonine_d3(ti, tj, q, eps, out);
+    else if (d == 2)
+        granmix_hcs_sonine_d2(ti, tj, q, eps, out);
+    else
+        granmix_hcs_sonine(ti, tj, q, eps, (double)d, out);
+}
+
+/* The buffers of one solve, slices of the workspace (sizes: GRANMIX_HCS_WORK_LENGTH). */
+typedef struct {
+    int s, npair, row, state;
+    double *kz;               /* (P, 3): zeta0, zeta0__dy_i, zeta0__dy_j per cross pair */
+    double *ks;               /* (P, 15): 5 Sonine kernels, value, __dy_i, __dy_j */
+    double *m, *m_inv, *g_y, *z1, *red_inv; /* s x s */
+    double *bb, *zeta0, *zs, *rs, *ss, *sp, *z1s, *z1p, *a2, *inv_gamma, *half; /* s */
+    double *gj;               /* s x 2s */
+    double *red;              /* s x s */
+    double *step, *y, *trial_y; /* s */
+    double *st;               /* 2 state buffers */
+} Work;
+
+static double *layout(Work *w, int s, int approximation, double *base)
+{
+    int npair = s * (s - 1), p1 = npair > 0 ? npair : 1, ss = s * s;
+    double *at = base;
+    w->s = s;
+    w->npair = npair;
+    w->row = GRANMIX_HCS_ROW_LENGTH(s, approximation);
+    w->state = GRANMIX_HCS_STATE_LENGTH(s);
+    w->kz = at; at += 3 * p1;
+    w->ks = at; at += 15 * p1;
+    w->m = at; at += ss;
+    w->m_inv = at; at += ss;
+    w->g_y = at; at += ss;
+    w->z1 = at; at += ss;
+    w->red_inv = at; at += ss;
+    double **vecs[] = {&w->bb, &w->zeta0, &w->zs, &w->rs, &w->ss, &w->sp, &w->z1s, &w->z1p,
+                       &w->a2, &w->inv_gamma, &w->half, &w->step, &w->y, &w->trial_y};
+    for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; k++) {
+        *vecs[k] = at;
+        at += s;
+    }
+    w->gj = at; at += 2 * ss;
+    w->red = at; at += ss;
+    w->st = at; at += 2 * w->state;
+    return at;
+}
+
+/* out[:k, :k] = a[:k, :k]^-1 (row-major, leading dimension k), as linalg.inverse: closed
+   forms for k <= 3, else Gauss-Jordan with partial pivoting (work: k x 2k); non-finite
+   where singular. */
+static void inverse(const double *a, double *out, int k, double *work)
+{
+    if (k == 1) {
+        out[0] = 1.0 / a[0];
+    } else if (k == 2) {
+        double det = a[0] * a[3] - a[1] * a[2];
+        out[0] = a[3] / det;
+        out[1] = -a[1] / det;
+        out[2] = -a[2] / det;
+        out[3] = a[0] / det;
+    } else if (k == 3) {
+        double p = a[0], q = a[1], r = a[2], s = a[3], t = a[4], u = a[5];
+        double v = a[6], w = a[7], x = a[8];
+        out[0] = t * x - u * w; out[1] = r * w - q * x; out[2] = q * u - r * t;
+        out[3] = u * v - s * x; out[4] = p * x - r * v; out[5] = r * s - p * u;
+        out[6] = s * w - t * v; out[7] = q * v - p * w; out[8] = p * t - q * s;
+        double det = p * out[0] + q * out[3] + r * out[6];
+        for (int i = 0; i < 9; i++)
+            out[i] /= det;
+    } else {
+        int k2 = 2 * k;
+        for (int i = 0; i < k; i++)
+            for (int j = 0; j < k; j++) {
+                work[i * k2 + j] = a[i * k + j];
+                work[i * k2 + k + j] = i == j ? 1.0 : 0.0;
+            }
+        for (int col = 0; col < k; col++) {
+            int pivot = col;
+            for (int row = col + 1; row < k; row++)
+                if (fabs(work[row * k2 + col]) > fabs(work[pivot * k2 + col]))
+                    pivot = row;
+            for (int j = 0; j < k2; j++) {
+                double tmp = work[col * k2 + j];
+                work[col * k2 + j] = work[pivot * k2 + j];
+                work[pivot * k2 + j] = tmp;
+            }
+            double head = work[col * k2 + col];
+            for (int j = 0; j < k2; j++)
+                work[col * k2 + j] /= head;
+            for (int row = 0; row < k; row++) {
+                if (row == col)
+                    continue;
+                double factor = work[row * k2 + col];
+                for (int j = 0; j < k2; j++)
+                    work[row * k2 + j] -= factor * work[col * k2 + j];
+            }
+        }
+        for (int i = 0; i < k; i++)
+            for (int j = 0; j < k; j++)
+                out[i * k + j] = work[i * k2 + k + j];
+    }
+}
+
+/* Row offsets (include/granmix.h): x, mass, self zeta0, then w, q, e, c of the pairs, then
+   the Sonine self values. */
+#define X(i) r[(i)]
+#define MASS(i) r[s + (i)]
+#define SELF_Z(i) r[2 * s + (i)]
+#define W(p) r[3 * s + (p)]
+#define Q(p) r[3 * s + npair + (p)]
+#define E(p) r[3 * s + 2 * npair + (p)]
+#define C(p) r[3 * s + 3 * npair + (p)]
+#define SV(k, i) r[3 * s + 4 * npair + (k) * s + (i)]
+/* state buffer offsets */
+#define ZETA(i) (i)
+#define TERMS(i) (s + (i))
+#define WEIGHT(i) (2 * s + (i))
+#define A2(i) (3 * s + (i))
+#define A2RES (4 * s)
+#define JAC(i, k) (4 * s + 1 + (i) * s + (k))
+
+static inline void sonine(int variant, const Work *w, const double *r, double *st);
+
+/* The state at y into st (rates.MaxwellianRates.__call__, and rates.SonineRates.__call__ for
+   variant 1 = Eq. 3.21, 2 = Eq. 3.24). */
+static inline void rates(int variant, int d, const Work *w, const double *r, const double *y,
+                         double *st)
+{
+    int s = w->s, npair = w->npair;
+    double *kz = w->kz, *ks = w->ks;
+    for (int i = 0; i < s; i++) {
+        w->inv_gamma[i] = exp(-y[i]);
+        w->half[i] = exp(0.5 * y[i]);
+    }
+    for (int p = 0; p < npair; p++) {
+        int i = p / (s - 1), j = partner(i, p, s);
+        double ti = MASS(i) * w->inv_gamma[i];
+        double tj = MASS(j) * w->inv_gamma[j];
+        /* (m_ij / m_bar)(1/gamma_i - 1/gamma_j), exact for gamma_i -> gamma_j */
+        double spread = C(p) * w->inv_gamma[j] * expm1(y[j] - y[i]);
+        double eps = E(p) * (ti + tj) - 2.0 * spread;
+        double q = Q(p), out[GRANMIX_HCS_SONINE_NOUT];
+        maxwell_pair(ti, tj, q, eps, d, out);
+        kz[3 * p] = out[0];
+        kz[3 * p + 1] = out[1];
+        kz[3 * p + 2] = 0.5 * out[0] - out[1];
+        if (variant != 0) {
+            sonine_pair(ti, tj, q, eps, d, out);
+            for (int k = 0; k < 5; k++) {
+                double value = out[2 * k], dyi = out[2 * k + 1];
+                ks[15 * p + 3 * k] = value;
+                ks[15 * p + 3 * k + 1] = dyi;
+                /* partner derivative by Euler: degree 0 (rhs_ratio), else -1/2 */
+                ks[15 * p + 3 * k + 2] = k == 0 ? -dyi : 0.5 * value - dyi;
+            }
+        }
+    }
+    for (int i = 0; i < s; i++) {
+        double zs = SELF_Z(i) * w->half[i];
+        double acc_z = 0.0, acc_abs = 0.0, acc_zi = 0.0, acc_w = 0.0;
+        for (int p = i * (s - 1); p < (i + 1) * (s - 1); p++) {
+            double wp = W(p);
+            acc_z += wp * kz[3 * p];
+            acc_abs += fabs(wp * kz[3 * p]);
+            acc_zi += wp * kz[3 * p + 1];
+            acc_w += fabs(wp * kz[3 * p + 1]);
+            st[JAC(i, partner(i, p, s))] = wp * kz[3 * p + 2];
+        }
+        st[ZETA(i)] = zs + acc_z;
+        st[JAC(i, i)] = 0.5 * zs + acc_zi;
+        st[TERMS(i)] = fabs(zs) + acc_abs;
+        double wt = 0.5 * fabs(zs) + acc_w;
+        st[WEIGHT(i)] = wt > 0.0 ? wt : 1.0;
+        st[A2(i)] = 0.0;
+    }
+    st[A2RES] = 0.0;
+    if (variant != 0)
+        sonine(variant, w, r, st);
+}
+
+/* The Sonine part of rates (rates.SonineRates.__call__): a2 from Eq. 3.21 or 3.24, zeta_i*
+   of Eq. 3.17 and the total Jacobian; st holds the Maxwellian state on entry. */
+static inline void sonine(int variant, const Work *w, const double *r, double *st)
+{
+    int s = w->s, npair = w->npair;
+    const double *kz = w->kz, *ks = w->ks;
+    double *m = w->m, *m_inv = w->m_inv, *g_y = w->g_y, *z1 = w->z1;
+    double *bb = w->bb, *zeta0 = w->zeta0, *zs = w->zs, *rs = w->rs, *ss = w->ss;
+    double *sp = w->sp, *z1s = w->z1s, *z1p = w->z1p, *a2 = w->a2, *half = w->half;
+    for (int i = 0; i < s; i++) {
+        zs[i] = SELF_Z(i) * half[i];
+        rs[i] = SV(0, i);
+        ss[i] = SV(1, i) * half[i];
+        sp[i] = SV(2, i) * half[i];
+        z1s[i] = SV(3, i) * half[i];
+        z1p[i] = SV(4, i) * half[i];
+    }
+    /* b = -(zeta0 + Lt0); Eq. 3.21: M = N + diag(zeta0); Eq. 3.24: M = N - diag(Lt0) */
+    for (int i = 0; i < s; i++) {
+        double acc_b = 0.0, acc_n = 0.0;
+        for (int p = i * (s - 1); p < (i + 1) * (s - 1); p++) {
+            double wp = W(p);
+            acc_b += wp * kz[3 * p] * ks[15 * p];
+            acc_n += wp * ks[15 * p + 3];
+            m[i * s + partner(i, p, s)] = wp * ks[15 * p + 6];
+        }
+        zeta0[i] = st[ZETA(i)];
+        bb[i] = -(zs[i] * rs[i] + acc_b);
+        double extra = variant == 1 ? zeta0[i] : zeta0[i] + bb[i];
+        m[i * s + i] = (ss[i] + sp[i]) + acc_n + extra;
+    }
+    inverse(m, m_inv, s, w->gj);
+    double a_norm = 0.0;
+    for (int i = 0; i < s; i++) {
+        double acc = 0.0;
+        for (int k = 0; k < s; k++)
+            acc += m_inv[i * s + k] * bb[k];
+        a2[i] = acc;
+        a_norm = max2(a_norm, fabs(acc));
+    }
+    /* G_i = (M a2 - b)_i = sum_j w_ij g_ij at fixed a2,
+         g = a_i S + a_j P + a_i z + c z r,  c = 1 (Eq. 3.21) or 1 - a_i (Eq. 3.24) */
+    for (int i = 0; i < s; i++) {
+        double c_i = variant == 1 ? 1.0 : 1.0 - a2[i];
+        double g_self = a2[i] * (ss[i] + sp[i] + zs[i]) + c_i * zs[i] * rs[i];
+        double acc_g = 0.0, acc_z1 = 0.0, acc_h = 0.0;
+        for (int p = i * (s - 1); p < (i + 1) * (s - 1); p++) {
+            int j = partner(i, p, s);
+            double wp = W(p);
+            double z = kz[3 * p], zi = kz[3 * p + 1], zj = kz[3 * p + 2];
+            const double *k = ks + 15 * p;
+            double rr = k[0], ri = k[1], rj = k[2];
+            acc_g += wp * (a2[i] * k[4] + a2[j] * k[7] + a2[i] * zi + c_i * (zi * rr + z * ri));
+            g_y[i * s + j] = wp * (a2[i] * k[5] + a2[j] * k[8] + a2[i] * zj
+                                   + c_i * (zj * rr + z * rj));
+            acc_z1 += wp * k[9];
+            z1[i * s + j] = wp * k[12];
+            acc_h += wp * (zi + a2[i] * k[10] + a2[j] * k[13]);
+            st[JAC(i, j)] = wp * (zj + a2[i] * k[11] + a2[j] * k[14]);
+        }
+        g_y[i * s + i] = 0.5 * g_self + acc_g;
+        z1[i * s + i] = (z1s[i] + z1p[i]) + acc_z1;
+        st[JAC(i, i)] = 0.5 * (zs[i] + a2[i] * (z1s[i] + z1p[i])) + acc_h;
+    }
+    /* jac += z1 @ da2, da2 = -m_inv @ g_y */
+    for (int i = 0; i < s; i++)
+        for (int k = 0; k < s; k++) {
+            double acc = 0.0;
+            for (int q = 0; q < s; q++) {
+                double da2 = 0.0;
+                for (int t = 0; t < s; t++)
+                    da2 -= m_inv[q * s + t] * g_y[t * s + k];
+                acc += z1[i * s + q] * da2;
+            }
+            st[JAC(i, k)] += acc;
+        }
+    double res = 0.0;
+    for (int i = 0; i < s; i++) {
+        double t_self = fabs(zs[i]) + a_norm * (fabs(z1s[i]) + fabs(z1p[i]));
+        double acc_t = 0.0;
+        for (int p = i * (s - 1); p < (i + 1) * (s - 1); p++) {
+            double wp = W(p);
+            acc_t += fabs(wp * kz[3 * p]) + a_norm * (fabs(wp * ks[15 * p + 9])
+                                                      + fabs(wp * ks[15 * p + 12]));
+        }
+        st[TERMS(i)] = t_self + acc_t;
+        double mag = 0.0, lin = 0.0, z1a = 0.0;
+        for (int k = 0; k < s; k++) {
+            mag += fabs(m[i * s + k]);
+            lin += m[i * s + k] * a2[k];
+            z1a += z1[i * s + k] * a2[k];
+        }
+        mag = mag * a_norm + fabs(bb[i]);
+        lin = fabs(lin - bb[i]);
+        st[ZETA(i)] = zeta0[i] + z1a;
+        st[A2(i)] = a2[i];
+        if (mag > 0.0)
+            res = max2(res, lin / mag);
+    }
+    st[A2RES] = res;
+}
+
+/* newton.relative_residual at y, state st. */
+static inline double relative_residual(int s, const double *r, const double *y,
+                                       const double *st)
+{
+    double num = 0.0, den = 0.0;
+    for (int k = 0; k < s; k++) {
+        double g = X(k) * exp(y[k]);
+        num += g * st[ZETA(k)];
+        den += g;
+    }
+    double mean = num / den, worst = 0.0;
+    for (int i = 0; i < s; i++) {
+        double scale = st[TERMS(i)] + fabs(mean);
+        for (int k = 0; k < s; k++)
+            scale += fabs(st[JAC(i, k)]) * fabs(y[k]);
+        double dev = fabs(st[ZETA(i)] - mean), rel;
+        if (scale > 0.0)
+            rel = dev / scale;
+        else
+            rel = dev == 0.0 ? 0.0 : HUGE_VAL;
+        worst = max2(worst, rel);
+    }
+    return max2(worst, st[A2RES]);
+}
+
+static inline double merit(int s, const double *st, const double *weights)
+{
+    double sum = 0.0;
+    for (int i = 0; i < s - 1; i++) {
+        double f = (st[ZETA(i)] - st[ZETA(s - 1)]) / weights[WEIGHT(i)];
+        sum += f * f;
+    }
+    return sum;
+}
+
+/* newton.solve from y (updated in place), in the two state buffers of w; returns the status,
+   with *iterations and *final (the buffer of the final state). stop_tol > 0: stop early at a
+   relative step stop_tol (warm starts). One loop evaluates the rates at trial_y, first at the
+   start point, then at the line-search trials (newton._line_search); after each accepted
+   point it takes the Newton step of newton.solve. */
+static inline int newton(int variant, int d, const Work *w, const double *r, double *y,
+                         double stop_tol, int max_iterations, int *iterations, int *final)
+{
+    int s = w->s, L = w->state;
+    double *step = w->step, *trial_y = w->trial_y, *red = w->red, *red_inv = w->red_inv;
+    for (int i = 0; i < s; i++)
+        trial_y[i] = y[i];
+    int cur = 0, next = 0, searching = 0, halvings = 0, damped = 0, iteration = 0;
+    double previous = HUGE_VAL, size = 0.0, t = 1.0, full = 1.0, merit0 = 0.0;
+    for (;;) {
+        double *st_new = w->st + next * L, *st_cur = w->st + cur * L;
+        rates(variant, d, w, r, trial_y, st_new);
+        if (searching) {
+            double mt = merit(s, st_new, st_cur), a2_sum = 0.0;
+            for (int i = 0; i < s; i++)
+                a2_sum += st_new[A2(i)];
+            int ok = isfinite(mt) && isfinite(a2_sum) && mt <= (1.0 - 2.0 * ARMIJO * t) * merit0;
+            if (!ok)
+                ok = relative_residual(s, r, trial_y, st_new) <= RESIDUAL_TOL;
+            if (!ok) {
+                halvings++;
+                if (halvings == MAX_HALVINGS) {
+                    *iterations = iteration + 1;
+                    *final = cur;
+                    return GRANMIX_LINE_SEARCH;
+                }
+                t *= 0.5;
+                for (int i = 0; i < s - 1; i++)
+                    trial_y[i] = y[i] + t * step[i];
+                continue;
+            }
+            for (int i = 0; i < s; i++)
+                y[i] = trial_y[i];
+            previous = size;
+            damped = t / full < DAMPED ? damped + 1 : 0;
+            iteration++;
+            if (damped >= MAX_DAMPED) {
+                *iterations = iteration;
+                *final = next;
+                return GRANMIX_NO_PROGRESS;
+            }
+        }
+        cur = next;
+        st_cur = w->st + cur * L;
+        double y_size = 0.0;
+        int finite = 1;
+        size = 0.0;
+        if (s > 1) {
+            int k1 = s - 1;
+            for (int i = 0; i < k1; i++)
+                for (int k = 0; k < k1; k++)
+                    red[i * k1 + k] = st_cur[JAC(i, k)] - st_cur[JAC(s - 1, k)];
+            inverse(red, red_inv, k1, w->gj);
+            for (int i = 0; i < k1; i++) {
+                double acc = 0.0;
+                for (int k = 0; k < k1; k++)
+                    acc += red_inv[i * k1 + k] * (st_cur[ZETA(k)] - st_cur[ZETA(s - 1)]);
+                step[i] = -acc;
+                finite = finite && isfinite(acc);
+                size = max2(size, fabs(acc));
+            }
+        }
+        for (int i = 0; i < s; i++)
+            y_size = max2(y_size, fabs(y[i]));
+        *iterations = iteration;
+        *final = cur;
+        if (!finite)
+            return GRANMIX_NON_FINITE;
+        int done = size <= STEP_RTOL * y_size;
+        if (!done && size > 0.5 * previous)
+            done = relative_residual(s, r, y, st_cur) <= RESIDUAL_TOL;
+        if (!done && stop_tol > 0.0)
+            done = size <= stop_tol * (1.0 + y_size);
+        if (done)
+            return GRANMIX_CONVERGED;
+        if (iteration == max_iterations)
+            return GRANMIX_MAX_ITERATIONS;
+        merit0 = merit(s, st_cur, st_cur);
+        t = size > 0.0 ? fmin(1.0, STEP_MAX / size) : 1.0;
+        full = t;
+        halvings = 0;
+        searching = 1;
+        next = 1 - cur;
+        for (int i = 0; i < s - 1; i++)
+            trial_y[i] = y[i] + t * step[i];
+    }
+}
+
+/* One prepared mixture (row r): y_out (s), state_out, status, iterations, residual. */
+static inline void solve_one(int variant, int d, const Work *w, const double *r,
+                             int max_iterations, double warm_start_tol, double *y_out,
+                             double *state_out, signed char *status_out, int *iterations_out,
+                             double *residual_out)
+{
+    int s = w->s, iterations, final;
+    double *y = w->y;
+    for (int i = 0; i < s; i++) {
+        y[i] = 0.0;
+        w->step[i] = 0.0;
+    }
+    if (variant != 0) {
+        newton(0, d, w, r, y, warm_start_tol, max_iterations, &iterations, &final);
+        for (int i = 0; i < s; i++)
+            if (!isfinite(y[i])) {
+                for (int k = 0; k < s; k++)
+                    y[k] = 0.0;
+                break;
+            }
+    }
+    int status = newton(variant, d, w, r, y, 0.0, max_iterations, &iterations, &final);
+    const double *st = w->st + final * w->state;
+    *status_out = (signed char)status;
+    *iterations_out = iterations;
+    *residual_out = relative_residual(s, r, y, st);
+    for (int i = 0; i < s; i++)
+        y_out[i] = y[i];
+    for (int k = 0; k < w->state; k++)
+        state_out[k] = st[k];
+}
+
+static int check_common(int approximation, int d, int s, const double *work, size_t work_length)
+{
+    if (approximation < GRANMIX_MAXWELLIAN || approximation > GRANMIX_SONINE_3_24)
+        return GRANMIX_ERR_APPROXIMATION;
+    if (s < 1 || s > GRANMIX_MAX_SPECIES)
+        return GRANMIX_ERR_SPECIES;
+    if (d < 1)
+        return GRANMIX_ERR_DIMENSION;
+    if (work == NULL)
+        return GRANMIX_ERR_NULL;
+    if (work_length < (size_t)GRANMIX_HCS_WORK_LENGTH(s))
+        return GRANMIX_ERR_WORKSPACE;
+    return GRANMIX_OK;
+}
+
+/* The element loop, one copy per variant (constant there: the Maxwellian solver carries no
+   Sonine code). */
+static void solve_rows(int variant, int d, const Work *w, long n, const double *data,
+                       int max_iterations, double warm_start_tol, double *y, double *state,
+                       signed char *status, int *iterations, double *residual)
+{
+    for (long e = 0; e < n; e++)
+        solve_one(variant, d, w, data + e * w->row, max_iterations, warm_start_tol,
+                  y + e * w->s, state + e * w->state, status + e, iterations + e,
+                  residual + e);
+}
+
+static void solve_rows_maxwellian(int d, const Work *w, long n, const double *data, int it,
+                                  double tol, double *y, double *state, signed char *status,
+                                  int *iterations, double *residual)
+{
+    solve_rows(GRANMIX_MAXWELLIAN, d, w, n, data, it, tol, y, state, status, iterations,
+               residual);
+}
+
+static void solve_rows_3_21(int d, const Work *w, long n, const double *data, int it,
+                            double tol, double *y, double *state, signed char *status,
+                            int *iterations, double *residual)
+{
+    solve_rows(GRANMIX_SONINE_3_21, d, w, n, data, it, tol, y, state, status, iterations,
+               residual);
+}
+
+static void solve_rows_3_24(int d, const Work *w, long n, const double *data, int it,
+                            double tol, double *y, double *state, signed char *status,
+                            int *iterations, double *residual)
+{
+    solve_rows(GRANMIX_SONINE_3_24, d, w, n, data, it, tol, y, state, status, iterations,
+               residual);
+}
+
+typedef void (*RowSolver)(int, const Work *, long, const double *, int, double, double *,
+                          double *, signed char *, int *, double *);
+static const RowSolver ROW_SOLVERS[] = {solve_rows_maxwellian, solve_rows_3_21,
+                                        solve_rows_3_24};
+
+int granmix_hcs_rows(int approximation, int d, int s, long n, const double *data,
+                     int max_iterations, double warm_start_tol, double *work,
+                     size_t work_length, double *y, double *state, signed char *status,
+                     int *iterations, double *residual)
+{
+    int error = check_common(approximation, d, s, work, work_length);
+    if (error)
+        return error;
+    if (n < 0)
+        return GRANMIX_ERR_COUNT;
+    if (max_iterations < 0)
+        return GRANMIX_ERR_ITERATIONS;
+    if (!(warm_start_tol >= 0.0) || !isfinite(warm_start_tol))
+        return GRANMIX_ERR_TOLERANCE;
+    if (n > 0 && (!data || !y || !state || !status || !iterations || !residual))
+        return GRANMIX_ERR_NULL;
+    Work w;
+    layout(&w, s, approximation, work);
+    ROW_SOLVERS[approximation](d, &w, n, data, max_iterations, warm_start_tol, y, state,
+                               status, iterations, residual);
+    return GRANMIX_OK;
+}
+
+static int check_mixture(int s, const double *masses, const double *diameters,
+                         const double *fractions, const double *alpha, const double *chi)
+{
+    if (!masses || !diameters || !fractions || !alpha)
+        return GRANMIX_ERR_NULL;
+    double total = 0.0;
+    for (int i = 0; i < s; i++) {
+        if (!(isfinite(masses[i]) && masses[i] > 0.0))
+            return GRANMIX_ERR_MASSES;
+        if (!(isfinite(diameters[i]) && diameters[i] > 0.0))
+            return GRANMIX_ERR_DIAMETERS;
+        if (!(isfinite(fractions[i]) && fractions[i] >= 0.0))
+            return GRANMIX_ERR_FRACTIONS;
+        total += fractions[i];
+    }
+    if (!(fabs(total - 1.0) <= FRACTION_TOL))
+        return GRANMIX_ERR_FRACTIONS;
+    for (int i = 0; i < s; i++)
+        for (int j = 0; j < s; j++) {
+            double a = alpha[i * s + j];
+            if (!(a >= 0.0 && a <= 1.0) || a != alpha[j * s + i])
+                return GRANMIX_ERR_ALPHA;
+            if (chi && !(isfinite(chi[i * s + j]) && chi[i * s + j] > 0.0))
+                return GRANMIX_ERR_CHI;
+        }
+    return GRANMIX_OK;
+}
+
+int granmix_hcs(int approximation, int d, int s, const double *masses, const double *diameters,
+                const double *fractions, const double *alpha, const double *chi,
+                double *work, size_t work_length, double *gamma, double *a2, double *zeta,
+                double *residual, int *status)
+{
+    int error = check_common(approximation, d, s, work, work_length);
+    if (!error)
+        error = check_mixture(s, masses, diameters, fractions, alpha, chi);
+    if (error)
+        return error;
+    Work w;
+    double *r = layout(&w, s, approximation, work);
+    double *y = r + w.row, *st = y + s;
+    int npair = w.npair, perm[GRANMIX_MAX_SPECIES];
+    /* problem.build: the species of largest x_i (the first of them) last */
+    int ref = 0;
+    for (int i = 1; i < s; i++)
+        if (fractions[i] > fractions[ref])
+            ref = i;
+    for (int k = 0; k < s - 1; k++)
+        perm[k] = k + (k >= ref);
+    perm[s - 1] = ref;
+    double m_bar = 0.0, sig_bar = 0.0;
+    for (int k = 0; k < s; k++) {
+        m_bar += masses[perm[k]];
+        sig_bar += diameters[perm[k]];
+    }
+    m_bar /= s;
+    sig_bar /= s;
+    double excess = -1.0, carry = 0.0; /* sum_k x_k - 1 by TwoSum (problem.exact_excess) */
+    for (int k = 0; k < s; k++) {
+        double xk = fractions[perm[k]], next = excess + xk, back = next - excess;
+        carry += (excess - (next - back)) + (xk - back);
+        excess = next;
+        X(k) = xk;
+        MASS(k) = masses[perm[k]] / m_bar;
+    }
+    excess += carry;
+    for (int k = 0; k < s; k++) {
+        for (int l = 0; l < s; l++) {
+            int i = perm[k], j = perm[l];
+            double ratio = 0.5 * (diameters[i] + diameters[j]) / sig_bar;
+            double weight = X(l) * pow(ratio, d - 1) * (chi ? chi[i * s + j] : 1.0);
+            double a = alpha[i * s + j];
+            if (k == l) {
+                /* self pair at y = 0 (rates.MaxwellianRates, SonineRates) */
+                double theta = MASS(k), q = 0.5 * (1.0 + a), eps = (1.0 - a) * theta;
+                double out[GRANMIX_HCS_SONINE_NOUT];
+                maxwell_pair(theta, theta, q, eps, d, out);
+                SELF_Z(k) = weight * out[0];
+                if (approximation != GRANMIX_MAXWELLIAN) {
+                    sonine_pair(theta, theta, q, eps, d, out);
+                    SV(0, k) = out[0];
+                    for (int v = 1; v < 5; v++)
+                        SV(v, k) = out[2 * v] * weight;
+                }
+                continue;
+            }
+            int p = k * (s - 1) + (l > k ? l - 1 : l);
+            double mu_ji = masses[j] / (masses[i] + masses[j]);
+            W(p) = weight;
+            Q(p) = mu_ji * (1.0 + a);
+            E(p) = mu_ji * (1.0 - a);
+            C(p) = (masses[i] * mu_ji) / m_bar;
+        }
+    }
+    signed char code;
+    int iterations;
+    double res;
+    solve_one(approximation, d, &w, r, GRANMIX_HCS_MAX_ITERATIONS, GRANMIX_HCS_WARM_START_TOL,
+              y, st, &code, &iterations, &res);
+    (void)npair;
+    /* solve._finish: gamma = gamma~ / sum_k x_k gamma~_k (Eq. 2.9); zeta* scales as T^(1/2) */
+    double sum = 0.0;
+    for (int k = 0; k < s; k++)
+        sum += X(k) * expm1(y[k]);
+    double log_norm = log1p(sum + excess), z = 0.0;
+    int finite = isfinite(res);
+    for (int k = 0; k < s; k++) {
+        double g = exp(y[k] - log_norm);
+        z += X(k) * g * st[ZETA(k)];
+        finite = finite && isfinite(y[k] - log_norm) && isfinite(g) && isfinite(st[A2(k)]);
+    }
+    z *= exp(-0.5 * log_norm);
+    finite = finite && isfinite(z);
+    for (int k = 0; k < s; k++) {
+        if (gamma)
+            gamma[perm[k]] = finite ? exp(y[k] - log_norm) : NAN;
+        if (a2)
+            a2[perm[k]] = finite ? st[A2(k)] : NAN;
+    }
+    if (zeta)
+        *zeta = finite ? z : NAN;
+    if (residual)
+        *residual = finite ? res : HUGE_VAL;
+    if (status)
+        *status = finite ? code : GRANMIX_NON_FINITE;
+    return GRANMIX_OK;
+}

@@ -1,0 +1,101 @@
+"""C backend of the HCS Newton iteration (the library built at install, granmix_sym.clib).
+
+The same algorithm as the NumPy path, element by element in C (src/granmix_sym/csrc/hcs.c):
+the same unknowns y_i = ln gamma_i, cooling rates and Jacobians (rates.py; the kernels are the
+generated C headers generated/c/, printed from the same kernel plans as the Python modules,
+Eqs. 3.17-3.24), merit function, step cap, Armijo backtracking, stopping tests and statuses
+(newton.py). Results agree with the NumPy path to rounding (tests/test_hcs_c.py).
+
+This module prepares the per-mixture rows (pair tables and self-pair values from problem.py and
+rates.py) and calls ``granmix_hcs_rows``; ctypes releases the GIL during the call, so hcs()
+runs its chunks in parallel.threads() Python threads. Nothing is compiled at run time.
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+
+from granmix_sym import clib
+from granmix_sym.hcs import newton
+from granmix_sym.hcs.problem import Problem
+from granmix_sym.hcs.rates import MaxwellianRates, SonineRates, State
+
+APPROXIMATION = {"maxwellian": 0, "sonine-3.21": 1, "sonine-3.24": 2}
+"""approximation -> enum granmix_approximation."""
+MAX_SPECIES = 64
+"""GRANMIX_MAX_SPECIES of granmix.h."""
+_SONINE_SELF = ("rhs_ratio", "sonine_self", "sonine_partner", "zeta1_self", "zeta1_partner")
+"""The self-pair Sonine values (rates.SonineRates.self_values) in the order of the rows."""
+
+
+def _doubles(flags: str = "C_CONTIGUOUS") -> type:
+    return np.ctypeslib.ndpointer(np.float64, flags=flags)
+
+
+def _bind(lib: ctypes.CDLL):
+    fn = lib.granmix_hcs_rows
+    fn.restype = ctypes.c_int
+    fn.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_long, _doubles(),
+                   ctypes.c_int, ctypes.c_double, _doubles("C_CONTIGUOUS,WRITEABLE"),
+                   ctypes.c_size_t, _doubles("C_CONTIGUOUS,WRITEABLE"),
+                   _doubles("C_CONTIGUOUS,WRITEABLE"),
+                   np.ctypeslib.ndpointer(np.int8, flags="C_CONTIGUOUS,WRITEABLE"),
+                   np.ctypeslib.ndpointer(np.int32, flags="C_CONTIGUOUS,WRITEABLE"),
+                   _doubles("C_CONTIGUOUS,WRITEABLE")]
+    return fn
+
+
+_LIB = clib.load()
+_ROWS = None if _LIB is None else _bind(_LIB)
+AVAILABLE = _ROWS is not None
+"""Whether the library was built at install."""
+
+
+def work_length(s: int) -> int:
+    """GRANMIX_HCS_WORK_LENGTH(s) of granmix.h: doubles of workspace of one solve."""
+    return 18 * (s * s + 1) + 11 * s * s + 36 * s + 4 + 4 * s * (s - 1)
+
+
+def rows(problem: Problem, approximation: str) -> np.ndarray:
+    """The (n, GRANMIX_HCS_ROW_LENGTH) rows of constants granmix_hcs_rows takes (granmix.h):
+    one row per mixture, a single memory stream for the element loop."""
+    maxwellian = MaxwellianRates(problem)
+    columns = [problem.x, problem.mass, maxwellian.self_zeta0, problem.w, problem.q,
+               problem.e, problem.c]
+    if approximation != "maxwellian":
+        sv = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian).self_values
+        columns += [sv[k] for k in _SONINE_SELF]
+    return np.ascontiguousarray(np.concatenate(columns, axis=0).T)
+
+
+def solve(problem: Problem, approximation: str, max_iterations: int,
+          warm_start_tol: float) -> newton.Outcome:
+    """The Newton outcome of every mixture of ``problem`` (as newton.solve gives it for the
+    rates of ``approximation``; Sonine solves warm-started from the Maxwellian iteration
+    stopped at the relative step ``warm_start_tol``), in this thread (the GIL released)."""
+    if not AVAILABLE:
+        raise RuntimeError("the C HCS backend was not built at install (no C compiler?)")
+    s, n = problem.s, problem.n
+    if s > MAX_SPECIES:
+        raise ValueError(f"the C backend solves mixtures of at most {MAX_SPECIES} species, "
+                         f"got s = {s}")
+    variant = APPROXIMATION[approximation]
+    data = rows(problem, approximation)
+    work = np.empty(work_length(s))
+    y = np.empty((n, s))
+    state = np.empty((n, 4 * s + 1 + s * s))
+    status, iterations = np.empty(n, np.int8), np.empty(n, np.int32)
+    residual = np.empty(n)
+    code = _ROWS(variant, problem.d, s, n, data, max_iterations, warm_start_tol, work,
+                 work.size, y, state, status, iterations, residual)
+    if code != 0:
+        raise RuntimeError(f"granmix_hcs_rows rejected its arguments (error {code})")
+    cols = state.T
+    return newton.Outcome(
+        y=np.ascontiguousarray(y.T),
+        state=State(zeta=cols[:s].copy(), jac=cols[4 * s + 1:].reshape(s, s, n).copy(),
+                    terms=cols[s:2 * s].copy(), weight=cols[2 * s:3 * s].copy(),
+                    a2=cols[3 * s:4 * s].copy(), a2_residual=cols[4 * s].copy()),
+        status=status, iterations=iterations, residual=residual)
