@@ -11,10 +11,13 @@ installed header and library reproduces Python's HCS, and the library built with
 from __future__ import annotations
 
 import ctypes
+import importlib
+import importlib.util
 import shutil
 import subprocess
 from pathlib import Path
 
+import granmix_sym.generated as generated
 import hcs_reference as ref
 import numpy as np
 import pytest
@@ -130,11 +133,36 @@ def test_auto_takes_c_for_any_batch(monkeypatch):
     assert calls == [1, 5000]
 
 
-def test_more_species_than_the_c_solver_takes():
+def test_compiled_is_another_name_of_the_c_backend(monkeypatch):
+    calls = []
+    original = c_backend.solve
+    monkeypatch.setattr(c_backend, "solve", lambda *a: calls.append(a[0].n) or original(*a))
+    mix = _random(7, 3, 3, seed=2)
+    a, b = hcs(mix, "sonine-3.24", backend="compiled"), hcs(mix, "sonine-3.24", backend="c")
+    assert calls == [7, 7] and a.gamma.tolist() == b.gamma.tolist()
+
+
+def test_more_species_than_the_c_solver_takes(monkeypatch):
     s = c_backend.MAX_SPECIES + 1
-    mix = Mixture(np.ones(s), np.ones(s), np.full(s, 1.0 / s), 0.9)
-    with pytest.raises(ValueError, match="backend 'c' solves mixtures of s <= 64"):
-        hcs(mix, "maxwellian", backend="c")
+    rng = np.random.default_rng(0)
+    mix = Mixture(rng.uniform(1, 2, s), np.ones(s), np.full(s, 1.0 / s), 0.9)
+    for backend in ("c", "compiled"):
+        with pytest.raises(ValueError, match=f"backend '{backend}' solves mixtures of s <= 64"):
+            hcs(mix, "maxwellian", backend=backend)
+    monkeypatch.setattr(c_backend, "solve", None)  # "auto" must not call it
+    assert hcs(mix, "maxwellian").converged
+
+
+@pytest.mark.parametrize("value", ["0", "two", "-1"])
+def test_bad_thread_count(monkeypatch, value):
+    monkeypatch.setenv("GRANMIX_THREADS", value)
+    with pytest.raises(ValueError, match="GRANMIX_THREADS"):
+        hcs(_random(10, 2, 3, seed=1), "maxwellian", backend="c")
+
+
+def test_bad_backend():
+    with pytest.raises(ValueError, match="backend must be one of"):
+        hcs(_random(3, 2, 3, seed=1), "maxwellian", backend="fortran")
 
 
 @pytest.mark.parametrize("approximation", APPROXIMATIONS)
@@ -411,6 +439,29 @@ int main(int argc, char **argv)
     return 0;
 }
 """
+
+
+def _kernel_modules():
+    names = list(generated.KERNELS)
+    names += [f"{n}_d{d}" for n in generated.KERNELS for d in (2, 3)
+              if importlib.util.find_spec(f"granmix_sym.generated.{n}_d{d}")]
+    return [importlib.import_module(f"granmix_sym.generated.{n}") for n in names]
+
+
+@pytest.mark.parametrize("module", _kernel_modules(), ids=lambda m: m.__name__.rsplit(".")[-1])
+def test_evaluate_scalar_equals_evaluate(module):
+    """Every generated kernel's evaluate_scalar (the one-point form the C headers print from
+    the same plan) equals its array evaluate."""
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        args = [3.0 if name == "d" else float(rng.uniform(0.2, 2.0)) for name in module.INPUTS]
+        generic = getattr(module, "evaluate_generic", module.evaluate)
+        arrays = generic(*args)
+        point = module.evaluate_scalar(*args)
+        assert len(point) == len(module.OUTPUTS)
+        for name, value in zip(module.OUTPUTS, point, strict=True):
+            assert isinstance(value, float)
+            np.testing.assert_allclose(value, float(arrays[name]), rtol=1e-14, atol=1e-300)
 
 
 @pytest.mark.skipif(CC is None, reason="no C compiler")

@@ -6,21 +6,16 @@ that fit the CPU cache). "maxwellian" uses zeta_i^(0) of Eq. 3.18 (a2 = 0); "son
 "sonine-3.24" use zeta_i* of Eq. 3.17 with the a2 of the linear systems Eq. 3.21 / Eq. 3.24,
 solved self-consistently (warm-started from the Maxwellian solution).
 
-Backends: "numpy" (newton.py, vectorised over the batch), "c" (c_backend.py, the same
-iteration per mixture in the C library built at install) and "compiled" (compiled.py, the same
-in numba, needs numba); "auto" takes "c" whenever the library is built, else the compiled one
-for batches of at least COMPILED_MIN_BATCH mixtures when numba is installed, else "numpy". All
-converge to the same tolerance and agree to rounding (tests/test_hcs_c.py,
-tests/test_hcs_compiled.py).
+Backends: "numpy" (newton.py, vectorised over the batch) and "c" (c_backend.py, the same
+iteration per mixture in the C library compiled at install; "compiled" is another name for
+it); "auto" takes "c" whenever the library is built and s <= c_backend.MAX_SPECIES, else
+"numpy". Both converge to the same tolerance and agree to rounding (tests/test_hcs_c.py).
 """
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 from concurrent.futures import ThreadPoolExecutor
-from types import ModuleType
 
 import numpy as np
 
@@ -34,26 +29,21 @@ from granmix_sym.parallel import threads
 
 APPROXIMATIONS = ("maxwellian", "sonine-3.21", "sonine-3.24")
 BACKENDS = ("auto", "numpy", "c", "compiled")
-COMPILED_MIN_BATCH = 4096
-"""Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
-costs more than it saves)."""
+ALIASES = {"compiled": "c"}
+"""Other names of backends ("compiled" was numba's JIT backend, which the C library replaced)."""
 PAIRS_PER_CHUNK = 65536
 """Batch elements per chunk times s^2 (about 512 KiB per pair array: the NumPy operations stay
 in the CPU caches; 2^16 was the fastest of 2^12..2^18 for binaries on this machine)."""
-COMPILED_AVAILABLE = importlib.util.find_spec("numba") is not None
-"""Whether numba is installed (hcs.compiled imports it, ~0.4 s, only when first used)."""
 MAX_ITERATIONS = 60
 WARM_START_TOL = 1e-3
 """Log-temperature step below which the Maxwellian warm start of a Sonine solve stops."""
 
 
-def auto_backend(n: int) -> str:
-    """The backend "auto" takes for a batch of n mixtures: "c" when the C library is built
-    (faster than NumPy at any batch size, no compilation at run time), else "compiled" for
-    n >= COMPILED_MIN_BATCH when numba is installed, else "numpy"."""
-    if c_backend.AVAILABLE:
-        return "c"
-    return "compiled" if COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH else "numpy"
+def auto_backend(n: int, s: int = 1) -> str:
+    """The backend "auto" takes for a batch of n mixtures of s species: "c" when the C library
+    is built (faster than NumPy at every batch size, n = 1 included: nothing is compiled at
+    run time) and s <= c_backend.MAX_SPECIES, else "numpy"."""
+    return "c" if c_backend.AVAILABLE and s <= c_backend.MAX_SPECIES else "numpy"
 
 
 def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
@@ -63,7 +53,7 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
     mixture: a :class:`~granmix_sym.Mixture`, possibly with batch dimensions (...), solved in
     one vectorised call. approximation: "maxwellian" (a2 = 0, zeta_i^(0) of Eq. 3.18),
     "sonine-3.21" or "sonine-3.24" (a2 from Eq. 3.21 or Eq. 3.24 fed back into zeta_i* of
-    Eq. 3.17). backend: "auto", "numpy", "c" or "compiled" (module docstring). Returns an
+    Eq. 3.17). backend: "auto", "numpy", "c" or "compiled" (= "c"; module docstring). Returns an
     :class:`~granmix_sym.hcs.result.HCSResult`; every element has converged to a relative
     residual <= 1e-13 or is flagged converged=False with a reason.
     """
@@ -73,19 +63,15 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
         raise ValueError(f"approximation must be one of {APPROXIMATIONS}, got {approximation!r}")
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    if backend == "compiled" and not COMPILED_AVAILABLE:
-        raise ValueError("backend 'compiled' needs numba: pip install granmix_sym[fast]")
-    if backend == "c" and not c_backend.AVAILABLE:
-        raise ValueError("backend 'c' needs the C library, which this install did not build "
-                         "(no C compiler when granmix_sym was installed)")
     batch, s = mixture.batch_shape, mixture.s
     n = math.prod(batch)
-    chosen = auto_backend(n) if backend == "auto" else backend
+    chosen = auto_backend(n, s) if backend == "auto" else ALIASES.get(backend, backend)
+    if chosen == "c" and not c_backend.AVAILABLE:
+        raise ValueError(f"backend {backend!r} needs the C library, which this install did not "
+                         "build (no C compiler when granmix_sym was installed)")
     if chosen == "c" and s > c_backend.MAX_SPECIES:
-        if backend == "c":
-            raise ValueError(f"backend 'c' solves mixtures of s <= {c_backend.MAX_SPECIES} "
-                             f"species, got s = {s}")
-        chosen = "numpy"
+        raise ValueError(f"backend {backend!r} solves mixtures of s <= {c_backend.MAX_SPECIES} "
+                         f"species, got s = {s}")
     flat = (
         mixture.masses.reshape(n, s),
         mixture.diameters.reshape(n, s),
@@ -106,9 +92,9 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
             fields[name][rows] = value.T
 
     starts = range(0, n, chunk)
-    workers = threads() if chosen != "numpy" else 1
+    workers = threads() if chosen == "c" else 1
     if workers > 1 and len(starts) > 1:
-        # the C and compiled loops release the GIL: chunks in parallel (disjoint rows)
+        # the C loop releases the GIL: chunks in parallel (disjoint rows of fields)
         with ThreadPoolExecutor(min(workers, len(starts))) as pool:
             list(pool.map(solve_rows, starts))
     else:
@@ -118,16 +104,10 @@ def hcs(mixture: Mixture, approximation: str = "sonine-3.24", *,
     return HCSResult(mixture=mixture, approximation=approximation, **shaped)
 
 
-def _compiled() -> ModuleType:
-    """granmix_sym.hcs.compiled, imported on first use (it imports numba)."""
-    return importlib.import_module("granmix_sym.hcs.compiled")
-
-
 def _solve_chunk(problem: Problem, approximation: str, backend: str) -> dict[str, np.ndarray]:
-    if backend != "numpy":
-        module = c_backend if backend == "c" else _compiled()
-        return _finish(problem, module.solve(problem, approximation, MAX_ITERATIONS,
-                                             WARM_START_TOL))
+    if backend == "c":
+        return _finish(problem, c_backend.solve(problem, approximation, MAX_ITERATIONS,
+                                                WARM_START_TOL))
     maxwellian = MaxwellianRates(problem)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == "maxwellian":

@@ -28,7 +28,7 @@ never changes a number."""
 
 def whole_batch_backend(mixture: Mixture) -> str:
     """The HCS backend hcs(mixture) would take for the whole batch ("auto")."""
-    return auto_backend(math.prod(mixture.batch_shape))
+    return auto_backend(math.prod(mixture.batch_shape), mixture.s)
 
 
 class Context:
