@@ -176,9 +176,10 @@ def test_runtime_results_equal_with_specialised_and_generic_kernels(d):
         slow = collision_integrals(mixture, gamma)
     pairs = [(getattr(fast, f), getattr(slow, f)) for f in ("zeta0", "zeta1", "omega", "xi")]
     for approximation in ("maxwellian", "sonine-3.21", "sonine-3.24"):
-        solved = hcs(mixture, approximation)
+        # the NumPy backend: it evaluates the Python kernels generic_kernels() switches
+        solved = hcs(mixture, approximation, backend="numpy")
         with dispatch.generic_kernels():
-            reference = hcs(mixture, approximation)
+            reference = hcs(mixture, approximation, backend="numpy")
         assert np.all(solved.converged) and np.all(reference.converged)
         pairs += [(solved.gamma, reference.gamma), (solved.zeta, reference.zeta)]
     for a, b in pairs:
