@@ -492,6 +492,10 @@ static inline void solve_one(int variant, int d, const Work *w, const double *r,
         state_out[k] = st[k];
 }
 
+size_t granmix_hcs_work_length(int s) { return (size_t)GRANMIX_HCS_WORK_LENGTH(s); }
+
+int granmix_max_species(void) { return GRANMIX_MAX_SPECIES; }
+
 static int check_common(int approximation, int d, int s, const double *work, size_t work_length)
 {
     if (approximation < GRANMIX_MAXWELLIAN || approximation > GRANMIX_SONINE_3_24)

@@ -24,8 +24,6 @@ from granmix_sym.hcs.rates import MaxwellianRates, SonineRates, State
 
 APPROXIMATION = {"maxwellian": 0, "sonine-3.21": 1, "sonine-3.24": 2}
 """approximation -> enum granmix_approximation."""
-MAX_SPECIES = 64
-"""GRANMIX_MAX_SPECIES of granmix.h."""
 _SONINE_SELF = ("rhs_ratio", "sonine_self", "sonine_partner", "zeta1_self", "zeta1_partner")
 """The self-pair Sonine values (rates.SonineRates.self_values) in the order of the rows."""
 
@@ -35,6 +33,12 @@ def _doubles(flags: str = "C_CONTIGUOUS") -> type:
 
 
 def _bind(lib: ctypes.CDLL):
+    """granmix_hcs_rows with its argument types (the library's other functions are set up
+    here too)."""
+    lib.granmix_hcs_work_length.restype = ctypes.c_size_t
+    lib.granmix_hcs_work_length.argtypes = [ctypes.c_int]
+    lib.granmix_max_species.restype = ctypes.c_int
+    lib.granmix_max_species.argtypes = []
     fn = lib.granmix_hcs_rows
     fn.restype = ctypes.c_int
     fn.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_long, _doubles(),
@@ -51,11 +55,13 @@ _LIB = clib.load()
 _ROWS = None if _LIB is None else _bind(_LIB)
 AVAILABLE = _ROWS is not None
 """Whether the library was built at install."""
+MAX_SPECIES = _LIB.granmix_max_species() if AVAILABLE else 0
+"""GRANMIX_MAX_SPECIES of granmix.h: the most species the C solver takes."""
 
 
 def work_length(s: int) -> int:
     """GRANMIX_HCS_WORK_LENGTH(s) of granmix.h: doubles of workspace of one solve."""
-    return 18 * (s * s + 1) + 11 * s * s + 36 * s + 4 + 4 * s * (s - 1)
+    return int(_LIB.granmix_hcs_work_length(s))
 
 
 def rows(problem: Problem, approximation: str) -> np.ndarray:

@@ -63,6 +63,10 @@ enum granmix_error {
 #define GRANMIX_HCS_WORK_LENGTH(s) \
     (18 * ((s) * (s) + 1) + 11 * (s) * (s) + 36 * (s) + 4 + 4 * (s) * ((s) - 1))
 
+/* GRANMIX_HCS_WORK_LENGTH(s) and GRANMIX_MAX_SPECIES as functions (for other languages) */
+size_t granmix_hcs_work_length(int s);
+int granmix_max_species(void);
+
 /* Defaults of granmix_sym.hcs.solve */
 #define GRANMIX_HCS_MAX_ITERATIONS 60
 #define GRANMIX_HCS_WARM_START_TOL 1e-3
