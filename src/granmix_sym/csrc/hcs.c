@@ -674,7 +674,6 @@ int granmix_hcs(int approximation, int d, int s, const double *masses, const dou
     double res;
     solve_one(approximation, d, &w, r, GRANMIX_HCS_MAX_ITERATIONS, GRANMIX_HCS_WARM_START_TOL,
               y, st, &code, &iterations, &res);
-    (void)npair;
     /* solve._finish: gamma = gamma~ / sum_k x_k gamma~_k (Eq. 2.9); zeta* scales as T^(1/2) */
     double sum = 0.0;
     for (int k = 0; k < s; k++)
