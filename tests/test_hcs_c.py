@@ -15,6 +15,7 @@ import importlib
 import importlib.util
 import shutil
 import subprocess
+import threading
 from pathlib import Path
 
 import granmix_sym.generated as generated
@@ -27,7 +28,9 @@ from granmix_sym import Mixture, hcs
 from granmix_sym.chi import chi
 from granmix_sym.hcs import c_backend
 from granmix_sym.hcs.problem import build
-from granmix_sym.hcs.solve import APPROXIMATIONS, MAX_ITERATIONS, WARM_START_TOL
+from granmix_sym.hcs import solve
+from granmix_sym.hcs.approximation import APPROXIMATIONS
+from granmix_sym.hcs.solve import MAX_ITERATIONS, WARM_START_TOL
 
 pytestmark = pytest.mark.skipif(not c_backend.AVAILABLE, reason="C library not built")
 
@@ -114,11 +117,24 @@ def test_tracer_and_elastic_elements():
 
 
 def test_threads_split_the_batch_without_changing_results(monkeypatch):
+    """9000 ternaries are two chunks (PAIRS_PER_CHUNK): in this thread with one worker, in
+    pool threads with three, with the same numbers."""
     mix = _random(9000, 3, 3, seed=7)
+    threads_of_chunks = []
+    original = solve._solve_chunk
+
+    def spy(problem, *args):
+        threads_of_chunks.append(threading.get_ident())
+        return original(problem, *args)
+
+    monkeypatch.setattr(solve, "_solve_chunk", spy)
     monkeypatch.setenv("GRANMIX_THREADS", "1")
     one = hcs(mix, "sonine-3.24", backend="c")
+    assert threads_of_chunks == [threading.get_ident()] * 2
+    threads_of_chunks.clear()
     monkeypatch.setenv("GRANMIX_THREADS", "3")
     three = hcs(mix, "sonine-3.24", backend="c")
+    assert len(threads_of_chunks) == 2 and threading.get_ident() not in threads_of_chunks
     np.testing.assert_array_equal(one.gamma, three.gamma)
     np.testing.assert_array_equal(one.a2, three.a2)
     np.testing.assert_array_equal(one.status, three.status)

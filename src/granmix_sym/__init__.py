@@ -2,11 +2,13 @@
 
 from granmix_sym.clib import c_include_dir, c_library
 from granmix_sym.hcs import HCSResult, hcs
+from granmix_sym.integrals import CollisionIntegrals, collision_integrals
 from granmix_sym.mixture import Mixture
 from granmix_sym.transport import bulk_viscosity, diffusion, shear_viscosity, tracer_diffusion
 
 __all__ = [
-    "HCSResult", "Mixture", "bulk_viscosity", "c_include_dir", "c_library", "diffusion", "hcs",
-    "shear_viscosity", "tracer_diffusion",
+    "CollisionIntegrals", "HCSResult", "Mixture", "bulk_viscosity", "c_include_dir",
+    "c_library", "collision_integrals", "diffusion", "hcs", "shear_viscosity",
+    "tracer_diffusion",
 ]
 __version__ = "0.1.0"

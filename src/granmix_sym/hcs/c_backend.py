@@ -19,10 +19,11 @@ import numpy as np
 
 from granmix_sym import clib
 from granmix_sym.hcs import newton
+from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_21, SONINE_3_24
 from granmix_sym.hcs.problem import Problem
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates, State
 
-APPROXIMATION = {"maxwellian": 0, "sonine-3.21": 1, "sonine-3.24": 2}
+APPROXIMATION = {MAXWELLIAN: 0, SONINE_3_21: 1, SONINE_3_24: 2}
 """approximation -> enum granmix_approximation."""
 _SONINE_SELF = ("rhs_ratio", "sonine_self", "sonine_partner", "zeta1_self", "zeta1_partner")
 """The self-pair Sonine values (rates.SonineRates.self_values) in the order of the rows."""
@@ -70,8 +71,8 @@ def rows(problem: Problem, approximation: str) -> np.ndarray:
     maxwellian = MaxwellianRates(problem)
     columns = [problem.x, problem.mass, maxwellian.self_zeta0, problem.w, problem.q,
                problem.e, problem.c]
-    if approximation != "maxwellian":
-        sv = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian).self_values
+    if approximation != MAXWELLIAN:
+        sv = SonineRates(problem, approximation, maxwellian).self_values
         columns += [sv[k] for k in _SONINE_SELF]
     return np.ascontiguousarray(np.concatenate(columns, axis=0).T)
 
