@@ -26,10 +26,9 @@ import pytest
 import granmix_sym
 from granmix_sym import Mixture, hcs
 from granmix_sym.chi import chi
-from granmix_sym.hcs import c_backend
-from granmix_sym.hcs.problem import build
-from granmix_sym.hcs import solve
+from granmix_sym.hcs import c_backend, solve
 from granmix_sym.hcs.approximation import APPROXIMATIONS
+from granmix_sym.hcs.problem import build
 from granmix_sym.hcs.solve import MAX_ITERATIONS, WARM_START_TOL
 
 pytestmark = pytest.mark.skipif(not c_backend.AVAILABLE, reason="C library not built")
