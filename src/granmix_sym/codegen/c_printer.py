@@ -26,6 +26,8 @@ from granmix_sym.codegen.numpy_printer import _is_dyadic, _KernelPrinting, _prec
 
 _MAX_PRODUCT_POWER = 4
 """Integer powers of a symbol up to this exponent print as products."""
+_C_SPECIAL_FLOATS = {"math.nan": "NAN", "math.inf": "HUGE_VAL", "-math.inf": "-HUGE_VAL"}
+"""The Python printers' non-finite floats in C (<math.h>)."""
 
 
 class CPrinter(_KernelPrinting, C99CodePrinter):
@@ -35,13 +37,8 @@ class CPrinter(_KernelPrinting, C99CodePrinter):
         super().__init__({"strict": True})
 
     def _print_Float(self, expr: sp.Float) -> str:
-        value = float(expr)
-        if math.isnan(value):
-            return "NAN"
-        if math.isinf(value):
-            return "HUGE_VAL" if value > 0 else "-HUGE_VAL"
-        text = repr(value)
-        return text if any(c in text for c in ".en") else text + ".0"
+        text = super()._print_Float(expr)
+        return _C_SPECIAL_FLOATS.get(text, text)
 
     def _print_Integer(self, expr: sp.Integer) -> str:
         return f"{int(expr)}.0" if abs(int(expr)) >= 2**31 else str(int(expr))
