@@ -163,18 +163,18 @@ def test_config_is_immutable_and_checked_where_passed():
 
 
 def test_config_backend_reaches_hcs_and_an_explicit_backend_wins(monkeypatch):
-    from granmix_sym.hcs import solve
+    from granmix_sym.hcs import c_backend, solve
 
     seen = []
     original = solve._solve_chunk
     monkeypatch.setattr(solve, "_solve_chunk",
-                        lambda problem, a, compiled, config: seen.append(compiled)
-                        or original(problem, a, compiled, config))
+                        lambda problem, a, backend, config: seen.append(backend)
+                        or original(problem, a, backend, config))
     mix = _batch((5,), True)
     numpy_config = RuntimeConfig(backend="numpy")
     shear_viscosity(mix, config=numpy_config)
     solve.hcs(mix, "maxwellian", config=numpy_config)
-    assert seen == [False, False]
-    if solve.COMPILED_AVAILABLE:
-        solve.hcs(mix, "maxwellian", backend="compiled", config=numpy_config)
-        assert seen[-1] is True
+    assert seen == ["numpy", "numpy"]
+    if c_backend.AVAILABLE:
+        solve.hcs(mix, "maxwellian", backend="c", config=numpy_config)
+        assert seen[-1] == "c"

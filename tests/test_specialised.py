@@ -206,7 +206,7 @@ def test_runtime_results_equal_with_specialised_and_generic_kernels(d, monkeypat
     pairs = [(getattr(fast, f), getattr(slow, f)) for f in ("zeta0", "zeta1", "omega", "xi")]
     for approximation in ("maxwellian", "sonine-3.21", "sonine-3.24"):
         calls["special"] = 0
-        reference = hcs(mixture, approximation, config=GENERIC)
+        reference = hcs(mixture, approximation, backend="numpy", config=GENERIC)
         assert calls["special"] == 0
         solved = hcs(mixture, approximation, backend="numpy")
         assert calls["special"] > 0

@@ -1,5 +1,6 @@
 """granmix_sym: kinetic theory of polydisperse granular mixtures (runtime; no SymPy)."""
 
+from granmix_sym.clib import c_include_dir, c_library
 from granmix_sym.config import RuntimeConfig
 from granmix_sym.hcs import HCSResult, hcs
 from granmix_sym.integrals import CollisionIntegrals, collision_integrals
@@ -8,6 +9,7 @@ from granmix_sym.transport import bulk_viscosity, diffusion, shear_viscosity, tr
 
 __all__ = [
     "CollisionIntegrals", "HCSResult", "Mixture", "RuntimeConfig", "bulk_viscosity",
-    "collision_integrals", "diffusion", "hcs", "shear_viscosity", "tracer_diffusion",
+    "c_include_dir", "c_library", "collision_integrals", "diffusion", "hcs",
+    "shear_viscosity", "tracer_diffusion",
 ]
 __version__ = "0.1.0"

@@ -6,7 +6,7 @@ from the environment at that call:
 
     GRANMIX_THREADS     worker threads of a batch (a positive integer; default: the CPUs this
                         process may use)
-    GRANMIX_CACHE_DIR   cache of kernels generated on demand and of compiled machine code
+    GRANMIX_CACHE_DIR   cache of kernels generated on demand
                         (default: $XDG_CACHE_HOME/granmix_sym, else ~/.cache/granmix_sym)
 
 Nothing here is global state: two threads may run with two configurations at once.
@@ -19,8 +19,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-BACKENDS = ("auto", "numpy", "compiled")
-"""HCS backends (granmix_sym.hcs.solve)."""
+BACKENDS = ("auto", "numpy", "c", "compiled")
+"""HCS backends (granmix_sym.hcs.solve; "compiled" is another name of "c")."""
 KERNEL_MODES = ("specialised", "generic")
 """Kernels with the scalar input d: "specialised" evaluates the kernel with d substituted when
 one is pre-generated (generated/<name>_d<d>.py) or registered (granmix_sym.specialised),
@@ -52,15 +52,15 @@ def _positive(name: str, value: object) -> None:
 class RuntimeConfig:
     """How the runtime evaluates: immutable, validated, passed down explicitly.
 
-    backend:         HCS backend, one of BACKENDS ("auto": compiled for large batches when
-                     numba is installed, docs/hcs.md);
+    backend:         HCS backend, one of BACKENDS ("auto": the C library when it is built,
+                     docs/hcs.md);
     kernels:         "specialised" or "generic" (KERNEL_MODES);
-    threads:         worker threads of a batch (chunks of hcs() on the compiled backend and of
-                     the transport functions), >= 1;
+    threads:         worker threads of a batch (chunks of hcs() on the C backend and of the
+                     transport functions), >= 1;
     kernel_chunk:    elements per chunk of a generated kernel's evaluation (granmix_sym.kernels);
     transport_chunk: mixtures per chunk of the transport functions (parallel.by_chunks);
     hcs_pairs:       batch elements times s^2 per chunk of hcs();
-    cache_dir:       cache of kernels generated on demand (kernels/) and of numba's code.
+    cache_dir:       cache of kernels generated on demand (kernels/).
     """
 
     backend: str = "auto"

@@ -6,26 +6,23 @@ that fit the CPU cache). "maxwellian" uses zeta_i^(0) of Eq. 3.18 (a2 = 0); "son
 "sonine-3.24" use zeta_i* of Eq. 3.17 with the a2 of the linear systems Eq. 3.21 / Eq. 3.24,
 solved self-consistently (warm-started from the Maxwellian solution).
 
-Backends: "numpy" (newton.py, vectorised over the batch) and "compiled" (compiled.py, the same
-iteration per mixture in machine code, needs numba); "auto" takes the compiled one for batches
-of at least COMPILED_MIN_BATCH mixtures when numba is installed. Both converge to the same
-tolerance and agree to rounding (tests/test_hcs_compiled.py). The backend, the kernels
-(specialised or generic), the threads and the chunk size come from the RuntimeConfig
-(granmix_sym.config) passed as ``config=``.
+Backends: "numpy" (newton.py, vectorised over the batch) and "c" (c_backend.py, the same
+iteration per mixture in the C library compiled at install; "compiled" is another name for
+it); "auto" takes "c" whenever the library is built and s <= c_backend.MAX_SPECIES, else
+"numpy". Both converge to the same tolerance and agree to rounding (tests/test_hcs_c.py). The
+backend, the kernels (specialised or generic), the threads and the chunk size come from the
+RuntimeConfig (granmix_sym.config) passed as ``config=``.
 """
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 from concurrent.futures import ThreadPoolExecutor
-from types import ModuleType
 
 import numpy as np
 
 from granmix_sym.config import BACKENDS, RuntimeConfig, resolve
-from granmix_sym.hcs import newton
+from granmix_sym.hcs import c_backend, newton
 from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_24, check_approximation
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
@@ -33,20 +30,18 @@ from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
 from granmix_sym.hcs.result import HCSResult
 from granmix_sym.mixture import Mixture
 
-COMPILED_MIN_BATCH = 4096
-"""Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
-costs more than it saves)."""
-COMPILED_AVAILABLE = importlib.util.find_spec("numba") is not None
-"""Whether numba is installed (hcs.compiled imports it, ~0.4 s, only when first used)."""
+ALIASES = {"compiled": "c"}
+"""Other names of backends ("compiled" was numba's JIT backend, which the C library replaced)."""
 MAX_ITERATIONS = 60
 WARM_START_TOL = 1e-3
 """Log-temperature step below which the Maxwellian warm start of a Sonine solve stops."""
 
 
-def auto_backend(n: int) -> str:
-    """The backend "auto" takes for a batch of n mixtures: "compiled" for n >=
-    COMPILED_MIN_BATCH when numba is installed, else "numpy"."""
-    return "compiled" if COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH else "numpy"
+def auto_backend(n: int, s: int = 1) -> str:
+    """The backend "auto" takes for a batch of n mixtures of s species: "c" when the C library
+    is built (faster than NumPy at every batch size, n = 1 included: nothing is compiled at
+    run time) and s <= c_backend.MAX_SPECIES, else "numpy"."""
+    return "c" if c_backend.AVAILABLE and s <= c_backend.MAX_SPECIES else "numpy"
 
 
 def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
@@ -56,8 +51,8 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
     mixture: a :class:`~granmix_sym.Mixture`, possibly with batch dimensions (...), solved in
     one vectorised call. approximation: "maxwellian" (a2 = 0, zeta_i^(0) of Eq. 3.18),
     "sonine-3.21" or "sonine-3.24" (a2 from Eq. 3.21 or Eq. 3.24 fed back into zeta_i* of
-    Eq. 3.17). backend: "auto", "numpy" or "compiled" (module docstring; None: that of
-    ``config``). config: the runtime configuration (None: the default). Returns an
+    Eq. 3.17). backend: "auto", "numpy", "c" or "compiled" (= "c"; module docstring; None:
+    that of ``config``). config: the runtime configuration (None: the default). Returns an
     :class:`~granmix_sym.hcs.result.HCSResult`; every element has converged to a relative
     residual <= 1e-13 or is flagged converged=False with a reason.
     """
@@ -69,11 +64,15 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
         backend = config.backend
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    if backend == "compiled" and not COMPILED_AVAILABLE:
-        raise ValueError("backend 'compiled' needs numba: pip install granmix_sym[fast]")
     batch, s = mixture.batch_shape, mixture.s
     n = math.prod(batch)
-    use_compiled = (auto_backend(n) if backend == "auto" else backend) == "compiled"
+    chosen = auto_backend(n, s) if backend == "auto" else ALIASES.get(backend, backend)
+    if chosen == "c" and not c_backend.AVAILABLE:
+        raise ValueError(f"backend {backend!r} needs the C library, which this install did not "
+                         "build (no C compiler when granmix_sym was installed)")
+    if chosen == "c" and s > c_backend.MAX_SPECIES:
+        raise ValueError(f"backend {backend!r} solves mixtures of s <= {c_backend.MAX_SPECIES} "
+                         f"species, got s = {s}")
     flat = (
         mixture.masses.reshape(n, s),
         mixture.diameters.reshape(n, s),
@@ -90,13 +89,13 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
     def solve_rows(start: int) -> None:
         rows = slice(start, start + chunk)
         problem = build(*(a[rows] for a in flat), mixture.d)
-        for name, value in _solve_chunk(problem, approximation, use_compiled, config).items():
+        for name, value in _solve_chunk(problem, approximation, chosen, config).items():
             fields[name][rows] = value.T
 
     starts = range(0, n, chunk)
-    workers = config.threads if use_compiled else 1
+    workers = config.threads if chosen == "c" else 1
     if workers > 1 and len(starts) > 1:
-        # the compiled loop releases the GIL: chunks in parallel (disjoint rows of fields)
+        # the C loop releases the GIL: chunks in parallel (disjoint rows of fields)
         with ThreadPoolExecutor(min(workers, len(starts))) as pool:
             list(pool.map(solve_rows, starts))
     else:
@@ -106,16 +105,11 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
     return HCSResult(mixture=mixture, approximation=approximation, **shaped)
 
 
-def _compiled() -> ModuleType:
-    """granmix_sym.hcs.compiled, imported on first use (it imports numba)."""
-    return importlib.import_module("granmix_sym.hcs.compiled")
-
-
-def _solve_chunk(problem: Problem, approximation: str, use_compiled: bool,
+def _solve_chunk(problem: Problem, approximation: str, backend: str,
                  config: RuntimeConfig) -> dict[str, np.ndarray]:
-    if use_compiled:
-        return _finish(problem, _compiled().solve(problem, approximation, MAX_ITERATIONS,
-                                               WARM_START_TOL))
+    if backend == "c":
+        return _finish(problem, c_backend.solve(problem, approximation, MAX_ITERATIONS,
+                                                WARM_START_TOL))
     maxwellian = MaxwellianRates(problem, config=config)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == MAXWELLIAN:

@@ -29,7 +29,7 @@ def whole_batch_backend(mixture: Mixture, config: RuntimeConfig) -> str:
     threads) and choose the backend once with this, so that chunking never changes a number."""
     if config.backend != "auto":
         return config.backend
-    return auto_backend(math.prod(mixture.batch_shape))
+    return auto_backend(math.prod(mixture.batch_shape), mixture.s)
 
 
 class Context:
