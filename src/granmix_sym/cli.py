@@ -5,21 +5,20 @@
   granmix dsmc ...   (homogeneous DSMC; see `granmix dsmc --help`)
 
 Exit status: 0 on success, 1 when the HCS solver did not converge (the result is still printed,
-flagged), 2 on bad input (the message on stderr names the option).
+flagged), 2 on bad input (the message on stderr names the option), 130 when interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
+import warnings
 
-import numpy as np
-
-from granmix_sym.cliargs import RANGES, add_mixture_arguments, mixture_from_args
+from granmix_sym.cliargs import RANGES, add_mixture_arguments, json_ready, mixture_from_args
 from granmix_sym.dsmc.cli import register as register_dsmc
 from granmix_sym.hcs import APPROXIMATIONS, HCSResult, hcs
+from granmix_sym.parallel import threads
 from granmix_sym.scenes.cli import register as register_run
 from granmix_sym.transport.cli import register as register_transport
 
@@ -43,11 +42,6 @@ def _add_hcs(subparsers) -> None:
     p.set_defaults(func=lambda args: _run_hcs(args, p))
 
 
-def _finite(values: np.ndarray) -> list:
-    """A JSON-safe list: non-finite entries (only in flagged results) become null."""
-    return [float(v) if math.isfinite(v) else None for v in np.ravel(values)]
-
-
 def _table(result: HCSResult) -> str:
     mix = result.mixture
     state = "converged" if result.converged else f"NOT converged: {result.reason}"
@@ -67,8 +61,8 @@ def _table(result: HCSResult) -> str:
 def _run_hcs(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     result = hcs(mixture_from_args(args, parser), args.approximation)
     if args.json:
-        print(json.dumps({"gamma": _finite(result.gamma), "a2": _finite(result.a2),
-                          "zeta": _finite(result.zeta)[0], "converged": bool(result.converged)}))
+        print(json.dumps(json_ready({"gamma": result.gamma, "a2": result.a2, "zeta": result.zeta,
+                                     "converged": result.converged}), allow_nan=False))
     else:
         print(_table(result))
     if not result.converged:
@@ -88,10 +82,30 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_FLOATING_POINT = r"(divide by zero|invalid value|overflow|underflow) encountered"
+"""NumPy's floating-point warnings: the commands flag non-finite results themselves."""
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the `granmix` command; returns the exit status."""
-    args = build_parser().parse_args(argv)
-    return args.func(args)
+    """Entry point of the `granmix` command; returns the exit status (module docstring).
+
+    Bad input anywhere (a ValueError, e.g. $GRANMIX_THREADS) is one line on stderr and exit
+    status 2, Ctrl-C one line and 130; NumPy's floating-point warnings are not printed (the
+    results they concern are flagged)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    prog = f"granmix {args.command}"
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", _FLOATING_POINT, RuntimeWarning)
+            threads()  # validates $GRANMIX_THREADS before any work
+            return args.func(args)
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    except ValueError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

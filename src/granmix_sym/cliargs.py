@@ -8,17 +8,19 @@ through ``parser.error`` (exit status 2) with the option's name and its allowed 
 from __future__ import annotations
 
 import argparse
+import math
 
 import numpy as np
 
 from granmix_sym.chi import PHI_MAX
-from granmix_sym.mixture import FRACTION_TOL, Mixture
+from granmix_sym.mixture import D_MAX, FRACTION_TOL, Mixture
 
 RANGES = f"""\
 allowed ranges: masses and diameters finite and > 0; fractions in [0, 1] summing to 1 within
 {FRACTION_TOL:g} (0 is the exact tracer limit); restitution coefficients in [0, 1], the matrix
 symmetric; phi in [0, {PHI_MAX[3]:.4f}) for --dim 3 (spheres, chi_ij of Eq. 3.25) and
-[0, {PHI_MAX[2]:.4f}) for --dim 2 (disks, Eq. 7.25), phi = 0 for any other dimension >= 1."""
+[0, {PHI_MAX[2]:.4f}) for --dim 2 (disks, Eq. 7.25), phi = 0 for any other dimension; --dim an
+integer in [1, {D_MAX}]."""
 
 
 def add_mixture_arguments(p: argparse.ArgumentParser) -> None:
@@ -38,12 +40,28 @@ def add_mixture_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--phi", type=float, default=0.0,
                    help="solid volume (d = 3) or area (d = 2) fraction, default 0 (dilute)")
     p.add_argument("--dim", type=int, default=3, metavar="D",
-                   help="dimension d, an integer >= 1 (default 3)")
+                   help=f"dimension d, an integer in [1, {D_MAX}] (default 3)")
+
+
+def json_ready(value):
+    """``value`` (numbers, arrays, nested lists, dicts) as JSON-ready Python objects with every
+    non-finite number as None (null): json.dumps(..., allow_nan=False) then never fails."""
+    if isinstance(value, dict):
+        return {k: json_ready(v) for k, v in value.items()}
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        return json_ready(value.item())
+    if isinstance(value, np.ndarray | list | tuple):
+        return [json_ready(v) for v in value]
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    number = float(value)
+    return number if math.isfinite(number) else None
 
 
 def mixture_from_args(args: argparse.Namespace, parser: argparse.ArgumentParser,
-                      dims: tuple[int, ...] | None = None) -> Mixture:
-    """The Mixture of the options; ``dims`` restricts --dim (e.g. (2, 3))."""
+                      dims: tuple[int, ...] | None = None, min_dim: int = 1) -> Mixture:
+    """The Mixture of the options; ``dims`` restricts --dim (e.g. (2, 3)), ``min_dim`` is the
+    smallest --dim allowed."""
     s = len(args.masses)
     diameters = args.diameters if args.diameters is not None else [1.0] * s
     fractions = args.fractions if args.fractions is not None else [1.0 / s] * s
@@ -61,8 +79,8 @@ def mixture_from_args(args: argparse.Namespace, parser: argparse.ArgumentParser,
     if not (np.all(np.isfinite(alpha)) and np.all((alpha >= 0.0) & (alpha <= 1.0))):
         parser.error(f"{alpha_option} must lie in [0, 1] (coefficients of restitution), got "
                      f"{np.ravel(alpha).tolist() if args.alpha is None else args.alpha}")
-    if args.dim < 1:
-        parser.error(f"--dim must be an integer >= 1, got {args.dim}")
+    if not min_dim <= args.dim <= D_MAX:
+        parser.error(f"--dim must be an integer in [{min_dim}, {D_MAX}], got {args.dim}")
     if dims is not None and args.dim not in dims:
         allowed = " or ".join(map(str, dims))
         parser.error(f"--dim must be {allowed}, got {args.dim}")

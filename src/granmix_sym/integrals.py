@@ -23,6 +23,10 @@ from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
 from granmix_sym.pairs import PairTable, pair_table
 
+THETA_RANGE = (1e-50, 1e50)
+"""Allowed theta_i = m_i/(m_bar gamma_i) of collision_integrals: inside it every integral is
+finite for d <= D_MAX (tests/test_cli_sweep.py); outside, Lambda_i ~ theta_i^(-5/2) and its
+Sonine parts overflow (NaN from theta ~ 1e-100 or 1e110 on)."""
 
 def species_sums(module, table: PairTable, **kwargs) -> dict[str, np.ndarray]:
     """The species sums a generated module declares (its ``assemble``), at the pair table."""
@@ -54,11 +58,21 @@ class CollisionIntegrals:
 def collision_integrals(mixture: Mixture, gamma) -> CollisionIntegrals:
     """All Maxwellian and first-Sonine collision integrals at temperature ratios gamma_i = T_i/T.
 
-    gamma has shape (..., s), > 0, with sum_i x_i gamma_i = 1 (Eq. 2.9). chi_ij is included
+    gamma has shape (..., s), > 0, with sum_i x_i gamma_i = 1 (Eq. 2.9), and theta_i =
+    m_i/(m_bar gamma_i) in THETA_RANGE (else ValueError naming gamma). chi_ij is included
     as in Eqs. 3.13 and 3.19; frequencies are in units of nu = n sigma_bar^(d-1) v_th
     (Eqs. 3.17-3.20, 7.20-7.22).
     """
-    table = pair_table(mixture, mixture.check_gamma(gamma))
+    if not isinstance(mixture, Mixture):
+        raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
+    g = mixture.check_gamma(gamma)
+    theta = mixture.theta(g)
+    if not np.all((theta >= THETA_RANGE[0]) & (theta <= THETA_RANGE[1])):
+        raise ValueError(
+            f"gamma gives theta_i = m_i/(m_bar gamma_i) (Eq. 3.15) outside [{THETA_RANGE[0]:g}, "
+            f"{THETA_RANGE[1]:g}], where the collision integrals (powers of theta up to "
+            f"theta^-5) leave the floating-point range; got gamma = {g}, theta = {theta}")
+    table = pair_table(mixture, g)
     lam = species_sums(_Lambda, table)
     return CollisionIntegrals(
         zeta0=species_sums(_zeta0, table)["zeta0"],

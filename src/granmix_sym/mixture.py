@@ -19,20 +19,40 @@ import numpy as np
 from granmix_sym.chi import PHI_MAX, chi, sigma_pair
 
 FRACTION_TOL = 1e-12
+D_MAX = 64
+"""Largest dimension accepted: the kernels hold Gamma functions of d and powers theta^(d/2)
+that leave the floating-point range for larger d (math.gamma overflows from d = 342 on)."""
+
+
+def real_array(name: str, value) -> np.ndarray:
+    """``value`` as a float array; ValueError naming ``name`` unless it is real numbers (no
+    strings, booleans, complex numbers, None, dicts or ragged nesting)."""
+    try:
+        arr = np.asarray(value)
+    except ValueError:
+        raise ValueError(f"{name} must be real numbers in a regular (non-ragged) nesting, got "
+                         f"{value!r}") from None
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be real numbers (a number or a sequence of numbers), "
+                         f"got {value!r}")
+    return arr.astype(float)
 
 
 def _positive_finite(name: str, value) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    arr = real_array(name, value)
     if arr.ndim == 0:
         raise ValueError(f"{name} must be a sequence of one value per species, got a scalar")
+    if arr.shape[-1] == 0:
+        raise ValueError(f"{name} must have one value per species (s >= 1), got none")
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0.0):
         raise ValueError(f"{name} must be finite and > 0 (allowed range (0, inf)), got {arr}")
     return arr
 
 
 def _check_d(d) -> int:
-    if isinstance(d, bool) or not float(d).is_integer() or int(d) < 1:
-        raise ValueError(f"d must be an integer >= 1, got {d!r}")
+    number = isinstance(d, int | float | np.integer | np.floating) and not isinstance(d, bool)
+    if not number or not float(d).is_integer() or not 1 <= int(d) <= D_MAX:
+        raise ValueError(f"d must be an integer in [1, {D_MAX}], got {d!r}")
     return int(d)
 
 
@@ -91,7 +111,7 @@ class Mixture:
         Any other shape raises ValueError.
     phi : solid volume/area fraction, scalar or (...), in [0, PHI_MAX[d]); must be 0 when d is
         not 2 or 3.
-    d : integer dimension >= 1.
+    d : integer dimension in [1, D_MAX = 64].
     """
 
     masses: np.ndarray
@@ -105,7 +125,7 @@ class Mixture:
         d = _check_d(d)
         m = _positive_finite("masses", masses)
         sig = _positive_finite("diameters", diameters)
-        x = np.asarray(fractions, dtype=float)
+        x = real_array("fractions", fractions)
         if x.ndim == 0:
             raise ValueError("fractions must be a sequence of one value per species")
         if not np.all(np.isfinite(x)) or np.any(x < 0.0):
@@ -120,7 +140,7 @@ class Mixture:
         total = x.sum(axis=-1)
         if np.any(np.abs(total - 1.0) > FRACTION_TOL):
             raise ValueError(f"fractions must sum to 1 within {FRACTION_TOL:g}, got sums {total}")
-        p = np.asarray(phi, dtype=float)
+        p = real_array("phi", phi)
         if not np.all(np.isfinite(p)) or np.any(p < 0.0):
             raise ValueError(f"phi must be finite and >= 0, got {p}")
         if d in PHI_MAX:
@@ -135,7 +155,7 @@ class Mixture:
             batch = np.broadcast_shapes(m.shape[:-1], sig.shape[:-1], x.shape[:-1], p.shape)
         except ValueError as exc:
             raise ValueError(f"mixture parameters have incompatible batch shapes: {exc}") from None
-        a = _check_alpha(alpha, s, batch)
+        a = _check_alpha(real_array("alpha", alpha), s, batch)
         batch = np.broadcast_shapes(batch, a.shape[:-2])
         object.__setattr__(self, "masses", np.broadcast_to(m, batch + (s,)))
         object.__setattr__(self, "diameters", np.broadcast_to(sig, batch + (s,)))
@@ -219,12 +239,18 @@ class Mixture:
 
     def check_gamma(self, gamma) -> np.ndarray:
         """Validate temperature ratios gamma_i = T_i/T: > 0, finite, sum_i x_i gamma_i = 1."""
-        g = np.asarray(gamma, dtype=float)
+        g = real_array("gamma", gamma)
         if g.ndim == 0 or g.shape[-1] != self.s:
-            raise ValueError(f"gamma must have one value per species (last axis {self.s})")
+            raise ValueError(f"gamma must have one value per species (last axis {self.s}), got "
+                             f"shape {g.shape}")
+        try:
+            shape = np.broadcast_shapes(g.shape, self.masses.shape)
+        except ValueError:
+            raise ValueError(f"gamma of shape {g.shape} does not broadcast against the "
+                             f"mixture's batch (shape {self.masses.shape})") from None
         if not np.all(np.isfinite(g)) or np.any(g <= 0.0):
             raise ValueError(f"gamma must be finite and > 0 (allowed range (0, inf)), got {g}")
         total = np.sum(self.fractions * g, axis=-1)
         if np.any(np.abs(total - 1.0) > 1e-12 * np.maximum(1.0, np.abs(total))):
             raise ValueError(f"gamma must satisfy sum_i x_i gamma_i = 1 (Eq. 2.9), got {total}")
-        return np.broadcast_to(g, np.broadcast_shapes(g.shape, self.masses.shape))
+        return np.broadcast_to(g, shape)

@@ -25,7 +25,8 @@ def threads() -> int:
     value = os.environ.get("GRANMIX_THREADS")
     if value:
         if not value.isdigit() or int(value) < 1:
-            raise ValueError(f"GRANMIX_THREADS must be a positive integer, got {value!r}")
+            raise ValueError("environment variable GRANMIX_THREADS must be a positive integer "
+                             f"(1, 2, ...; unset: all CPUs), got {value!r}")
         return int(value)
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 

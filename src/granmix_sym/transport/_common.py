@@ -15,16 +15,37 @@ from types import ModuleType
 
 import numpy as np
 
+from granmix_sym.hcs.approximation import check_approximation
 from granmix_sym.hcs.solve import auto_backend
 from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
 from granmix_sym.pairs import pair_table
+
+D_MIN = 2
+"""Smallest dimension of the transport coefficients: in d = 1 the traceless tensor
+V V - V^2 I/d of the shear viscosity vanishes identically (no shear), so the
+Chapman-Enskog transport problem of the review (Secs. 5-7) is posed for d >= 2."""
 
 CHUNK = 16384
 """Mixtures per chunk of the public transport functions (parallel.by_chunks): their
 (..., s, s) temporaries then stay in the CPU caches, and chunks run in parallel threads.
 The HCS backend is chosen once for the whole batch (whole_batch_backend), so that chunking
 never changes a number."""
+
+
+def check_arguments(mixture: Mixture, approximation: str = "maxwellian",
+                    equipartition: bool = False) -> None:
+    """Validate the arguments of a public transport function (ValueError naming the
+    argument): a Mixture with d >= D_MIN (d > 3 is dilute: Mixture refuses phi > 0 there),
+    an HCS approximation name, a boolean ``equipartition``."""
+    if not isinstance(mixture, Mixture):
+        raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
+    if mixture.d < D_MIN:
+        raise ValueError(f"d must be >= {D_MIN} for transport coefficients, got d={mixture.d} "
+                         "(in one dimension there is no shear: V V - V^2 I/d vanishes)")
+    check_approximation(approximation)
+    if not isinstance(equipartition, bool | np.bool_):
+        raise ValueError(f"equipartition must be True or False, got {equipartition!r}")
 
 
 def whole_batch_backend(mixture: Mixture) -> str:
@@ -40,6 +61,7 @@ class Context:
     """
 
     def __init__(self, mixture: Mixture, gamma: np.ndarray):
+        check_arguments(mixture)
         self.mixture, self.gamma = mixture, gamma
         self.table = pair_table(mixture, gamma)
         self.s, self.d, self.x, self.theta = mixture.s, mixture.d, self.table.x, self.table.theta

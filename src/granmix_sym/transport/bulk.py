@@ -22,6 +22,7 @@ from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     CHUNK,
     Context,
+    check_arguments,
     largest,
     whole_batch_backend,
 )
@@ -71,6 +72,7 @@ def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian") -> BulkV
     (Eq. 7.11, implied by the others; for s = 2 this is the review's elimination). The HCS
     gamma_i come from ``granmix_sym.hcs(mixture, approximation)``.
     """
+    check_arguments(mixture, approximation)
     return by_chunks(mixture, partial(_bulk_viscosity, approximation=approximation,
                                       backend=whole_batch_backend(mixture)), CHUNK)
 

@@ -3,7 +3,8 @@
 `register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
 ``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
 ``python -m granmix_sym.transport.cli --masses 2 1 --diameters 1 1 --fractions .5 .5 --alpha .8``.
-Every coefficient is reduced as in docs/transport.md. Exit codes: 0 done, 2 bad input.
+Every coefficient is reduced as in docs/transport.md. Exit codes: 0 done, 1 the HCS solve
+did not converge (the coefficients are printed, flagged, and meaningless), 2 bad input.
 """
 
 from __future__ import annotations
@@ -14,9 +15,10 @@ import sys
 
 import numpy as np
 
-from granmix_sym.cliargs import add_mixture_arguments, mixture_from_args
-from granmix_sym.hcs import APPROXIMATIONS
+from granmix_sym.cliargs import add_mixture_arguments, json_ready, mixture_from_args
+from granmix_sym.hcs import APPROXIMATIONS, hcs
 from granmix_sym.mixture import Mixture
+from granmix_sym.transport._common import D_MIN
 from granmix_sym.transport.bulk import bulk_viscosity
 from granmix_sym.transport.diffusion import diffusion
 from granmix_sym.transport.shear import shear_viscosity
@@ -35,13 +37,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "(default eta,eta_b,varpi,zeta_U; D and DT for dilute mixtures)")
     p.add_argument("--equipartition", action="store_true",
                    help="gamma_i = 1 instead of the HCS values (D, DT, eta only)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object: the quantities and converged (non-finite "
+                        "numbers as null)")
+
+
+EPILOG = f"""--dim: an integer >= {D_MIN} (no shear in one dimension); phi > 0 needs --dim 2 or 3.
+Exit status: 0 done, 1 the HCS solve did not converge (coefficients printed, flagged
+"converged": false, and meaningless), 2 bad input."""
 
 
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the `transport` subcommand to an argparse subparsers object."""
     p = subparsers.add_parser("transport", help="transport coefficients (review Secs. 5-7)",
-                              description=__doc__.splitlines()[0])
+                              description=__doc__.splitlines()[0], epilog=EPILOG)
     add_arguments(p)
     p.set_defaults(func=lambda args: run(args, p))
     return p
@@ -62,24 +71,31 @@ def _quantities(args, parser, mixture: Mixture) -> list[str]:
 
 def compute(mixture: Mixture, wanted: list[str], approximation: str,
             equipartition: bool) -> dict[str, object]:
-    """The requested coefficients as JSON-ready lists/floats."""
+    """The requested coefficients as JSON-ready lists/floats (non-finite numbers as None) and
+    ``converged``: whether every HCS solve behind them converged."""
     out: dict[str, object] = {}
+    flags = []
     if "D" in wanted or "DT" in wanted:
         r = diffusion(mixture, equipartition=equipartition, approximation=approximation)
-        out.update({k: getattr(r, k).tolist() for k in ("D", "DT") if k in wanted})
+        out.update({k: getattr(r, k) for k in ("D", "DT") if k in wanted})
+        flags.append(r.converged)
     if "eta" in wanted:
-        out["eta"] = float(shear_viscosity(mixture, equipartition=equipartition,
-                                           approximation=approximation).eta)
+        r = shear_viscosity(mixture, equipartition=equipartition, approximation=approximation)
+        out["eta"] = r.eta
+        flags.append(r.converged)
     if any(q in wanted for q in ("eta_b", "varpi", "zeta_U")):
         b = bulk_viscosity(mixture, approximation=approximation)
-        out.update({k: np.asarray(getattr(b, k)).tolist()
-                    for k in ("eta_b", "varpi", "zeta_U") if k in wanted})
-    return {k: out[k] for k in wanted}
+        out.update({k: getattr(b, k) for k in ("eta_b", "varpi", "zeta_U") if k in wanted})
+        flags.append(b.converged)
+    values = {k: json_ready(np.asarray(out[k])) for k in wanted}
+    return values | {"converged": bool(np.all(flags))}
 
 
 def _table(values: dict[str, object]) -> str:
     lines = []
     for name, value in values.items():
+        if name == "converged":
+            continue
         arr = np.atleast_1d(np.asarray(value, dtype=float))
         lines.append(f"{name + '*':8s} " + "  ".join(f"{v: .10g}" for v in arr.ravel()))
     return "\n".join(lines)
@@ -87,13 +103,23 @@ def _table(values: dict[str, object]) -> str:
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     """Run the transport subcommand for parsed arguments; returns the exit code."""
-    mixture = mixture_from_args(args, parser, dims=(2, 3))  # transport is derived for d = 2 and 3
+    mixture = mixture_from_args(args, parser, min_dim=D_MIN)
     wanted = _quantities(args, parser, mixture)
     try:
         values = compute(mixture, wanted, args.approximation, args.equipartition)
     except ValueError as exc:
         parser.error(str(exc))
-    print(json.dumps(values) if args.json else _table(values))
+    reason = None if values["converged"] else hcs(mixture, args.approximation).reason
+    if args.json:
+        print(json.dumps(values, allow_nan=False))
+    else:
+        if reason is not None:
+            print(f"HCS ({args.approximation}) NOT converged: {reason}; the coefficients "
+                  "below are meaningless")
+        print(_table(values))
+    if reason is not None:
+        print(f"granmix transport: HCS not converged: {reason}", file=sys.stderr)
+        return 1
     return 0
 
 

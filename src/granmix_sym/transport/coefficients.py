@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import partial
 
+import numpy as np
+
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import CHUNK, Context, whole_batch_backend
+from granmix_sym.transport._common import CHUNK, Context, check_arguments, whole_batch_backend
 from granmix_sym.transport.bulk import BulkViscosity, bulk_from_state
 from granmix_sym.transport.diffusion import Diffusion, diffusion_from_state
 from granmix_sym.transport.sensitivity import hcs_state
@@ -22,10 +24,17 @@ class TransportCoefficients:
     shear: ShearViscosity
     diffusion: Diffusion | None
 
+    @property
+    def converged(self) -> np.ndarray:
+        """(...) whether the HCS solve shared by all coefficients converged for that element
+        (where it did not, every coefficient of the element is meaningless)."""
+        return np.asarray(self.bulk.converged)
+
 
 def transport_coefficients(mixture: Mixture,
                            approximation: str = "maxwellian") -> TransportCoefficients:
     """bulk_viscosity, shear_viscosity and (dilute) diffusion with one HCS solve (Eq. 6.1)."""
+    check_arguments(mixture, approximation)
     return by_chunks(mixture, partial(_coefficients, approximation=approximation,
                                       with_diffusion=mixture.dilute,
                                       backend=whole_batch_backend(mixture)), CHUNK)

@@ -30,6 +30,7 @@ from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     CHUNK,
     Context,
+    check_arguments,
     largest,
     whole_batch_backend,
 )
@@ -99,6 +100,7 @@ def diffusion(mixture: Mixture, equipartition: bool = False,
     equipartition=True sets gamma_i = 1 and uses the review's zeta_0,eq* (the partial cooling
     rate of species 1 at gamma = 1, Eqs. 6.7-6.8) with its derivatives at fixed gamma.
     """
+    check_arguments(mixture, approximation, equipartition)
     _require_dilute(mixture)
     return by_chunks(mixture, partial(_diffusion, equipartition=equipartition,
                                       approximation=approximation,
@@ -128,6 +130,7 @@ def tracer_diffusion(mixture: Mixture, equipartition: bool = False,
     D[..., 0, 0] is D_11* = gamma_1 / (nu_D* - zeta0*/2) of Eq. 6.11.1, and D_1^T* = 0.
     equipartition=True uses gamma = 1 and the mixture cooling rate (the excess gas's, Eq. 6.11.2).
     """
+    check_arguments(mixture, approximation, equipartition)
     _require_dilute(mixture)
     x = np.array(mixture.fractions)
     rest = 1.0 - x[..., 0]

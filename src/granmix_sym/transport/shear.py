@@ -29,7 +29,7 @@ from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.linalg import solve
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import CHUNK, Context, whole_batch_backend
+from granmix_sym.transport._common import CHUNK, Context, check_arguments, whole_batch_backend
 from granmix_sym.transport.sensitivity import State, hcs_state
 
 
@@ -60,6 +60,7 @@ def equipartition_state(ctx: Context) -> State:
 def shear_viscosity(mixture: Mixture, equipartition: bool = False,
                     approximation: str = "maxwellian") -> ShearViscosity:
     """eta*, first Sonine (module docstring); equipartition=True: gamma_i = 1 (Sec. 6 figures)."""
+    check_arguments(mixture, approximation, equipartition)
     return by_chunks(mixture, partial(_shear_viscosity, equipartition=equipartition,
                                       approximation=approximation,
                                       backend=whole_batch_backend(mixture)), CHUNK)
