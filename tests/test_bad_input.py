@@ -28,7 +28,7 @@ def test_mixture_parameter_of_a_wrong_type_names_it(name, kind):
 
 @pytest.mark.parametrize("d", ["3", 3j, None, {"d": 3}, True, 2.5, 0, D_MAX + 1, 344, 10**6])
 def test_dimension_of_a_wrong_type_or_range_names_the_range(d):
-    with pytest.raises(ValueError, match=rf"^d must be an integer in \[1, {D_MAX}\]"):
+    with pytest.raises(ValueError, match=rf"^d must be an integer >= 1 and <= {D_MAX}, got"):
         Mixture(**GOOD, d=d)
 
 

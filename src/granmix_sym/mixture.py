@@ -52,7 +52,7 @@ def _positive_finite(name: str, value) -> np.ndarray:
 def _check_d(d) -> int:
     number = isinstance(d, int | float | np.integer | np.floating) and not isinstance(d, bool)
     if not number or not float(d).is_integer() or not 1 <= int(d) <= D_MAX:
-        raise ValueError(f"d must be an integer in [1, {D_MAX}], got {d!r}")
+        raise ValueError(f"d must be an integer >= 1 and <= {D_MAX}, got {d!r}")
     return int(d)
 
 
