@@ -266,3 +266,76 @@ def test_dask_path_equals_in_process_path():
     assert distributed.trace[0].chunks == 4
     for key in local.data:
         np.testing.assert_array_equal(local.data[key], distributed.data[key])
+
+
+UNCONVERGED = """
+name = "u"
+outputs = ["gamma[maxwellian]", "eta[maxwellian]", "varpi[maxwellian]", "tracer_D[maxwellian]"]
+
+[mixture]
+masses = [2.0, 1.0]
+diameters = [1.0, 1.0]
+fractions = [0.5, 0.5]
+alpha = 0.8
+
+[[sweep]]
+name = "m"
+parameter = "masses[1]"
+values = [2.0, 1e300, 5.0]
+"""
+
+
+def test_every_format_flags_the_points_that_did_not_converge(tmp_path):
+    result = run(parse(UNCONVERGED))
+    np.testing.assert_array_equal(result.converged, [True, False, True])
+    assert "1 of 3 sweep points did not converge" in result.summary()
+    assert run(parse(scene_text(["gamma[maxwellian]"]))).summary() is None
+    write(result, tmp_path, formats=("csv", "json"), figure=False)
+    with (tmp_path / "u.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert list(rows[0])[:2] == ["m", "converged"]
+    assert [row["converged"] for row in rows] == ["1", "0", "1"]
+    doc = json.loads((tmp_path / "u.json").read_text())
+    assert doc["converged"] == [True, False, True]
+    assert doc["data"]["gamma[maxwellian]"][1] == [None, None]
+    xr = pytest.importorskip("xarray")
+    pytest.importorskip("netCDF4")
+    write(result, tmp_path, formats=("netcdf",), figure=False)
+    with xr.open_dataset(tmp_path / "u.nc") as dataset:
+        np.testing.assert_array_equal(dataset["converged"].values, [True, False, True])
+        assert dataset["converged"].dims == ("m",)
+
+
+def test_finite_but_unconverged_points_are_flagged():
+    """The issue's case: sonine-3.21 has no solution at alpha = 0.1 (a finite gamma_1 of 9.6e6
+    is the last iterate); the flag comes from the HCS solve, not from a NaN."""
+    text = UNCONVERGED.replace("fractions = [0.5, 0.5]", "fractions = [1e-12, 0.999999999999]")
+    text = text.replace('"eta[maxwellian]", "varpi[maxwellian]", "tracer_D[maxwellian]"', "")
+    text = text.replace("maxwellian", "sonine-3.21").replace("masses = [2.0, 1.0]",
+                                                              "masses = [1000.0, 1.0]")
+    text = text.replace('name = "m"\nparameter = "masses[1]"\nvalues = [2.0, 1e300, 5.0]',
+                        'name = "alpha"\nparameter = "alpha"\nvalues = [0.1, 0.9]')
+    result = run(parse(text))
+    gamma = result.data["gamma[sonine-3.21]"]
+    assert np.all(np.isfinite(gamma)) and gamma[0, 0] > 9e6
+    np.testing.assert_array_equal(result.converged, [False, True])
+
+
+def test_tracer_scene_points_that_failed_are_flagged():
+    """tracer_D runs its own HCS solve (the tracer mixture): its failures are flagged."""
+    text = UNCONVERGED.replace(
+        'outputs = ["gamma[maxwellian]", "eta[maxwellian]", "varpi[maxwellian]", '
+        '"tracer_D[maxwellian]"]', 'outputs = ["chi", "tracer_D[maxwellian]"]')
+    result = run(parse(text))
+    assert "tracer[maxwellian]" in result.evaluated
+    np.testing.assert_array_equal(result.converged, [True, False, True])
+
+
+def test_cli_exits_1_with_one_summary_line_and_writes_the_files(tmp_path, capsys):
+    path = tmp_path / "u.toml"
+    path.write_text(UNCONVERGED)
+    assert main([str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 1
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1
+    assert captured.err.startswith("granmix run: scene u: 1 of 3 sweep points did not converge")
+    assert (tmp_path / "out" / "u.csv").exists() and (tmp_path / "out" / "u.json").exists()

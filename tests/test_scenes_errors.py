@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
+import time
+
 import pytest
 
 from granmix_sym.scenes import SceneError, parse, run
@@ -100,3 +105,74 @@ def test_cli_exits_2_with_the_error_on_stderr(tmp_path, capsys):
     assert f"{path}:14: key sweep[1].range:" in err
     assert main([str(tmp_path / "missing.toml")]) == 2
     assert "cannot read scene file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("expression", ["9**9**9", "1 / (alpha - 0.6)", "log(-alpha)", "1e400",
+                                        "1" + "0" * 400])
+def test_an_expression_that_is_not_finite_names_its_key(expression):
+    scene = parse(GOOD + f'set = {{ "masses[1]" = "{expression}" }}\n', source="t.toml")
+    with pytest.raises(SceneError) as info:
+        run(scene)
+    message = str(info.value)
+    assert message.startswith("t.toml:15: key sweep[1].set.masses[1]:"), message
+    assert "is not a finite number" in message and "alpha = " in message
+
+
+def test_invalid_utf8_names_the_file_and_line(tmp_path, capsys):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(GOOD.replace('name = "t"', 'name = "t"\n# caf\xe9').encode("latin-1"))
+    assert main([str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"error: {path}:2: not UTF-8 text (byte 0xe9 at offset 16); scene files are " \
+                  "UTF-8 TOML\n"
+
+
+def test_bad_granmix_threads_is_named_not_blamed_on_a_key(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "t.toml"
+    path.write_text(GOOD)
+    monkeypatch.setenv("GRANMIX_THREADS", "abc")
+    assert main([str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "GRANMIX_THREADS must be a positive integer" in err and "'abc'" in err
+    assert "key" not in err and err.count("\n") == 1
+
+
+def test_output_directory_under_a_file_exits_2_before_the_run(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "t.toml"
+    path.write_text(GOOD)
+    (tmp_path / "file").write_text("")
+    monkeypatch.setattr("granmix_sym.scenes.cli.run", lambda *a, **k: pytest.fail("ran"))
+    assert main([str(path), "--out", str(tmp_path / "file" / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: cannot create the output directory") and "file/out" in err
+
+
+def test_unreachable_dask_scheduler_exits_2_naming_the_address(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("dask.distributed", reason="dask[distributed] is not installed")
+    monkeypatch.setattr("granmix_sym.scenes.dask_backend.CONNECT_TIMEOUT", 1.0)
+    path = tmp_path / "t.toml"
+    path.write_text(GOOD)
+    assert main([str(path), "--out", str(tmp_path / "out"), "--dask", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --dask tcp://127.0.0.1:9: cannot reach a Dask scheduler")
+    assert "Traceback" not in err
+
+
+def test_ctrl_c_during_a_scene_exits_130_with_one_line(tmp_path):
+    """SIGINT once the run has started (the output directory exists): exit 130, one line."""
+    path = tmp_path / "long.toml"
+    path.write_text(edit("num = 5", "num = 3000000") + "[run]\nchunk_size = 1000\n"
+                    "trace_memory = false\n")
+    out = tmp_path / "out"
+    process = subprocess.Popen([sys.executable, "-m", "granmix_sym.cli", "run", str(path),
+                                "--out", str(out), "--quiet"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not out.exists() and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.05)
+    time.sleep(1.0)
+    assert process.poll() is None, "the scene ended before it could be interrupted"
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130
+    assert stderr == "granmix run: interrupted\n" and stdout == ""

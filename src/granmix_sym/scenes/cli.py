@@ -2,7 +2,10 @@
 
 `register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
 ``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
-``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 2 bad scene file.
+``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 1 done but some
+sweep points did not converge (the files are written, their rows flagged converged = 0; one
+summary line on stderr), 2 bad scene file or environment (FILE:LINE: key KEY: message, or the
+option or variable at fault), 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -11,10 +14,11 @@ import argparse
 import sys
 from pathlib import Path
 
-from granmix_sym.scenes.errors import SceneError
 from granmix_sym.scenes.runner import SceneResult, run
 from granmix_sym.scenes.spec import FORMATS, load
 from granmix_sym.scenes.writers import write
+
+PROG = "granmix run"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -51,14 +55,26 @@ def trace_table(result: SceneResult) -> str:
 
 
 def run_command(args: argparse.Namespace) -> int:
-    """Run the subcommand for parsed arguments; returns the exit code."""
+    """Run the subcommand for parsed arguments; returns the exit code (module docstring)."""
     try:
-        scene = load(args.scene)
-        result = run(scene, dask=args.dask)
-    except SceneError as error:
+        return _run(args)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except ValueError as error:  # SceneError, $GRANMIX_THREADS, an unreachable scheduler
         print(f"error: {error}", file=sys.stderr)
         return 2
+
+
+def _run(args: argparse.Namespace) -> int:
+    scene = load(args.scene)
     directory = args.out or Path(scene.directory)
+    try:  # before the run: a result is never lost to an unwritable directory
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ValueError(f"cannot create the output directory {str(directory)!r}: "
+                         f"{error.strerror}") from None
+    result = run(scene, dask=args.dask)
     paths = write(result, directory, tuple(args.formats) if args.formats else None,
                   figure=not args.no_figure)
     if not args.quiet:
@@ -66,6 +82,10 @@ def run_command(args: argparse.Namespace) -> int:
         print(trace_table(result))
     for path in paths:
         print(f"wrote {path}")
+    summary = result.summary()
+    if summary is not None:
+        print(f"{PROG}: {summary}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -15,6 +15,9 @@ from typing import Any
 from granmix_sym.scenes.spec import Scene
 from granmix_sym.scenes.task import run_chunk
 
+CONNECT_TIMEOUT = 10.0
+"""Seconds to reach a scheduler ADDRESS before giving up."""
+
 
 def client(address: str | None):
     """A distributed Client: connected to ``address``, or on a new local cluster."""
@@ -24,7 +27,13 @@ def client(address: str | None):
         raise RuntimeError("--dask needs the 'dask' extra: pip install 'granmix_sym[dask]'"
                            ) from error
     if address:
-        return Client(address)
+        try:
+            return Client(address, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as error:
+            raise ValueError(f"--dask {address}: cannot reach a Dask scheduler there within "
+                             f"{CONNECT_TIMEOUT:g} s ({type(error).__name__}: {error}); give "
+                             "the address of a running scheduler (tcp://HOST:PORT) or --dask "
+                             "alone for a local cluster") from None
     cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
                            processes=True, dashboard_address=None)
     return Client(cluster)

@@ -1,7 +1,9 @@
 """Arithmetic expressions of sweep axes, e.g. ``"1 / (1 + r**3)"`` (no ``eval``).
 
 Allowed: numbers, axis names, + - * / ** (and unary -), and the functions of :data:`FUNCTIONS`.
-Values are NumPy arrays (one value per sweep point), so expressions are vectorised.
+Values are NumPy float64 arrays (one value per sweep point), so expressions are vectorised and
+an overflow (``9**9**9``) or an invalid operation (``log(-1)``, ``1/0``) gives a non-finite
+value, which :func:`evaluate` refuses with an :class:`ExpressionError` naming the expression.
 """
 
 from __future__ import annotations
@@ -19,6 +21,14 @@ _BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
            ast.Div: operator.truediv, ast.Pow: operator.pow}
 
 
+class ExpressionError(ValueError):
+    """An expression whose value is not a finite number at some sweep point; ``text`` is it."""
+
+    def __init__(self, text: str, message: str) -> None:
+        self.text = text
+        super().__init__(message)
+
+
 def names(text: str) -> set[str]:
     """The variable names an expression uses (raises ValueError if it is not allowed)."""
     tree = _parse(text)
@@ -26,8 +36,20 @@ def names(text: str) -> set[str]:
 
 
 def evaluate(text: str, variables: Mapping[str, np.ndarray]) -> np.ndarray:
-    """The value of the expression ``text`` with ``variables`` (name -> array)."""
-    return np.asarray(_eval(_parse(text).body, variables), dtype=float)
+    """The value of the expression ``text`` with ``variables`` (name -> array); ExpressionError
+    if it is not finite at some point (overflow, division by zero, log of a negative number)."""
+    with np.errstate(all="ignore"):
+        value = np.asarray(_eval(_parse(text).body, variables), dtype=float)
+    if not np.all(np.isfinite(value)):
+        full, *columns = np.broadcast_arrays(value, *variables.values())
+        first = np.flatnonzero(~np.isfinite(full))[0]
+        at = ", ".join(f"{name} = {np.ravel(v)[first]:g}"
+                       for name, v in zip(variables, columns, strict=True))
+        raise ExpressionError(text, f"expression {text!r} is not a finite number"
+                                    f"{' at ' + at if at else ''} (overflow or invalid "
+                                    "operation); the allowed values are finite floats, "
+                                    "|value| < 1.8e308")
+    return value
 
 
 def _parse(text: str) -> ast.Expression:
@@ -61,7 +83,10 @@ def _is_number(value) -> bool:
 
 def _eval(node: ast.AST, variables: Mapping[str, np.ndarray]):
     if isinstance(node, ast.Constant):
-        return float(node.value)
+        try:
+            return np.float64(node.value)
+        except OverflowError:
+            return np.float64(np.inf)
     if isinstance(node, ast.Name):
         if node.id not in variables:
             raise ValueError(f"unknown name {node.id!r} (axis names: {', '.join(variables)})")

@@ -3,6 +3,9 @@
 In-process the chunks run one after the other; with Dask (``dask=True`` for a local cluster,
 or a scheduler address) the same chunks run as tasks on the workers. Both paths evaluate the
 same chunks with the same code, so their results are identical.
+
+Every sweep point is flagged: ``SceneResult.converged`` is True where every HCS solve behind
+the scene's outputs converged (hcs[...] and tracer[...] nodes) and every output value is finite.
 """
 
 from __future__ import annotations
@@ -13,11 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from granmix_sym.parallel import threads
 from granmix_sym.scenes import dask_backend
 from granmix_sym.scenes.evaluate import TraceEntry
 from granmix_sym.scenes.graph import scene_nodes
 from granmix_sym.scenes.spec import Scene
-from granmix_sym.scenes.task import chunk_ranges, run_chunk
+from granmix_sym.scenes.task import CONVERGED, chunk_ranges, run_chunk
 
 
 @dataclass(frozen=True)
@@ -30,7 +34,9 @@ class SceneResult:
             output name (``gamma[maxwellian]``) or output.field for record outputs
             (``dsmc.gamma``, ``integrals[sonine-3.24].zeta0``);
     trace:  the nodes evaluated, in order, with time and peak memory;
-    skipped: the nodes of the graph that the scene did not need.
+    skipped: the nodes of the graph that the scene did not need;
+    converged: bool array of shape ``shape``: every HCS solve of the point converged and every
+            value of the point is finite (the rows to trust).
     """
 
     scene: Scene
@@ -39,15 +45,26 @@ class SceneResult:
     data: dict[str, np.ndarray]
     trace: tuple[TraceEntry, ...]
     skipped: tuple[str, ...]
+    converged: np.ndarray
 
     @property
     def evaluated(self) -> tuple[str, ...]:
         """Names of the evaluated nodes, in evaluation order."""
         return tuple(entry.node for entry in self.trace)
 
+    def summary(self) -> str | None:
+        """One line on the points that did not converge, None if every point converged."""
+        bad = int(np.size(self.converged) - np.count_nonzero(self.converged))
+        if bad == 0:
+            return None
+        return (f"scene {self.scene.name}: {bad} of {np.size(self.converged)} sweep points did "
+                "not converge (an HCS solve failed or a value is not finite); their rows have "
+                "converged = 0")
+
 
 def run(scene: Scene, dask: str | bool | None = None) -> SceneResult:
     """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address)."""
+    threads()  # a bad $GRANMIX_THREADS is named before any work (not blamed on a node)
     size = scene.sweep.size
     ranges = chunk_ranges(size, scene.chunk_size)
     if dask:
@@ -56,11 +73,15 @@ def run(scene: Scene, dask: str | bool | None = None) -> SceneResult:
         parts = (run_chunk(scene, start, stop) for start, stop in ranges)
     data, trace = _assemble(parts, ranges, size)
     shape = scene.sweep.shape
+    converged = data.pop(CONVERGED) != 0.0  # every HCS solve converged (task.py)
+    for value in data.values():
+        converged &= np.all(np.isfinite(value.reshape(size, -1)), axis=1)
+    converged = converged.reshape(shape)
     data = {k: v.reshape(shape + v.shape[1:]) for k, v in data.items()}
     evaluated = {entry.node for entry in trace}
     skipped = tuple(n for n in scene_nodes(scene.dilute) if n not in evaluated)
     axes = {a.name: a.values for a in scene.sweep.axes}
-    return SceneResult(scene, shape, axes, data, tuple(trace), skipped)
+    return SceneResult(scene, shape, axes, data, tuple(trace), skipped, converged)
 
 
 def _assemble(parts: Iterable[tuple[dict[str, Any], list[TraceEntry]]],

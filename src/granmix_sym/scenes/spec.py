@@ -76,6 +76,11 @@ def load(path: str | Path) -> Scene:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise SceneError(f"cannot read scene file: {error.strerror}", source=str(path)) from None
+    except UnicodeDecodeError as error:
+        line = error.object[:error.start].count(b"\n") + 1
+        raise SceneError(f"not UTF-8 text (byte {error.object[error.start]:#04x} at offset "
+                         f"{error.start}); scene files are UTF-8 TOML", line=line,
+                         source=str(path)) from None
     return parse(text, source=str(path), default_name=path.stem)
 
 

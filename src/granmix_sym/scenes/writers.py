@@ -1,7 +1,9 @@
 """Writing scene results: CSV and JSON (default), netCDF via xarray, a figure via matplotlib.
 
 Columns and variables are named after the outputs; species indices are numbered from 1 as in
-the review: ``gamma[maxwellian]_1``, ``D[maxwellian]_1_2``, ``dsmc.gamma_2``.
+the review: ``gamma[maxwellian]_1``, ``D[maxwellian]_1_2``, ``dsmc.gamma_2``. Every format
+carries the per-point flag ``converged`` (SceneResult.converged): a CSV column of 1/0 after the
+axes, a JSON array of booleans, a netCDF variable; the figure leaves unconverged points out.
 """
 
 from __future__ import annotations
@@ -18,9 +20,11 @@ from granmix_sym.scenes.runner import SceneResult
 
 
 def columns(result: SceneResult) -> dict[str, np.ndarray]:
-    """Column name -> values over the flattened sweep points (axes first, then the data)."""
+    """Column name -> values over the flattened sweep points (axes first, then ``converged``
+    (bool), then the data)."""
     n = math.prod(result.shape)
     cols = {name: v.reshape(n) for name, v in sweep_coordinates(result).items()}
+    cols["converged"] = result.converged.reshape(n)
     for key, value in result.data.items():
         trailing = value.shape[len(result.shape):]
         flat = value.reshape(n, *trailing)
@@ -39,13 +43,14 @@ def sweep_coordinates(result: SceneResult) -> dict[str, np.ndarray]:
 
 
 def write_csv(result: SceneResult, path: Path) -> Path:
-    """One row per sweep point; floats written with repr (round-trip exact)."""
+    """One row per sweep point; floats written with repr (round-trip exact), converged as 1/0."""
     cols = columns(result)
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(cols)
         for row in zip(*cols.values(), strict=True):
-            writer.writerow(repr(float(v)) for v in row)
+            writer.writerow(str(int(v)) if isinstance(v, np.bool_) else repr(float(v))
+                            for v in row)
     return path
 
 
@@ -56,7 +61,8 @@ def trace_records(result: SceneResult) -> list[dict]:
 
 
 def write_json(result: SceneResult, path: Path) -> Path:
-    """Scene metadata, axes, data (nested lists, NaN as null), trace and skipped nodes."""
+    """Scene metadata, axes, converged (nested booleans of the sweep shape), data (nested
+    lists, NaN as null), trace and skipped nodes."""
 
     def clean(value: np.ndarray):
         return np.where(np.isfinite(value), value, None).tolist()
@@ -68,6 +74,7 @@ def write_json(result: SceneResult, path: Path) -> Path:
         "combine": result.scene.sweep.combine,
         "shape": list(result.shape),
         "axes": {k: v.tolist() for k, v in result.axes.items()},
+        "converged": result.converged.tolist(),
         "data": {k: clean(v) for k, v in result.data.items()},
         "trace": trace_records(result),
         "skipped": list(result.skipped),
@@ -91,6 +98,7 @@ def to_xarray(result: SceneResult):
         trailing = value.shape[len(result.shape):]
         species = ("species", "partner")[: len(trailing)]
         variables[key] = (dims + species, value)
+    variables["converged"] = (dims, result.converged)
     attrs = {"scene": result.scene.name, "description": result.scene.description,
              "trace": json.dumps(trace_records(result))}
     return xr.Dataset(variables, coords=coords, attrs=attrs)
@@ -121,7 +129,8 @@ def write_figure(result: SceneResult, path: Path) -> Path:
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for key in spec.quantities:
         for field, label in _series(result, key):
-            curves = _curves(result, field, names.index(spec.x))
+            trusted = np.where(result.converged, field, np.nan)  # unconverged points left out
+            curves = _curves(result, trusted, names.index(spec.x))
             for other, y in curves:
                 if spec.relative_to is not None:
                     y = y / y[int(np.argmin(np.abs(x - spec.relative_to)))]
