@@ -271,17 +271,8 @@ def test_dask_path_equals_in_process_path():
 UNCONVERGED = """
 name = "u"
 outputs = ["gamma[maxwellian]", "eta[maxwellian]", "varpi[maxwellian]", "tracer_D[maxwellian]"]
-
-[mixture]
-masses = [2.0, 1.0]
-diameters = [1.0, 1.0]
-fractions = [0.5, 0.5]
-alpha = 0.8
-
-[[sweep]]
-name = "m"
-parameter = "masses[1]"
-values = [2.0, 1e300, 5.0]
+mixture = { masses = [2.0, 1.0], diameters = [1.0, 1.0], fractions = [0.5, 0.5], alpha = 0.8 }
+sweep = [{ name = "m", parameter = "masses[1]", values = [2.0, 1e300, 5.0] }]
 """
 
 
@@ -313,8 +304,8 @@ def test_finite_but_unconverged_points_are_flagged():
     text = text.replace('"eta[maxwellian]", "varpi[maxwellian]", "tracer_D[maxwellian]"', "")
     text = text.replace("maxwellian", "sonine-3.21").replace("masses = [2.0, 1.0]",
                                                               "masses = [1000.0, 1.0]")
-    text = text.replace('name = "m"\nparameter = "masses[1]"\nvalues = [2.0, 1e300, 5.0]',
-                        'name = "alpha"\nparameter = "alpha"\nvalues = [0.1, 0.9]')
+    text = text.replace('name = "m", parameter = "masses[1]", values = [2.0, 1e300, 5.0]',
+                        'name = "alpha", parameter = "alpha", values = [0.1, 0.9]')
     result = run(parse(text))
     gamma = result.data["gamma[sonine-3.21]"]
     assert np.all(np.isfinite(gamma)) and gamma[0, 0] > 9e6
