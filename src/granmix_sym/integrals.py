@@ -25,7 +25,7 @@ from granmix_sym.pairs import PairTable, pair_table
 
 THETA_RANGE = (1e-50, 1e50)
 """Allowed theta_i = m_i/(m_bar gamma_i) of collision_integrals: inside it every integral is
-finite for d <= D_MAX (tests/test_cli_sweep.py); outside, Lambda_i ~ theta_i^(-5/2) and its
+finite for d <= D_MAX (tests/test_bad_input.py); outside, Lambda_i ~ theta_i^(-5/2) and its
 Sonine parts overflow (NaN from theta ~ 1e-100 or 1e110 on)."""
 
 def species_sums(module, table: PairTable, **kwargs) -> dict[str, np.ndarray]:
