@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import signal
 import subprocess
 import sys
@@ -176,3 +177,28 @@ def test_ctrl_c_during_a_scene_exits_130_with_one_line(tmp_path):
     stdout, stderr = process.communicate(timeout=120)
     assert process.returncode == 130
     assert stderr == "granmix run: interrupted\n" and stdout == ""
+
+
+@pytest.mark.parametrize("options, missing, message", [
+    (["--formats", "netcdf"], "xarray", "netcdf output needs xarray (the 'netcdf' extra"),
+    ([], "matplotlib", "figure output needs matplotlib (the 'figures' extra"),
+])
+def test_a_missing_extra_exits_2_before_the_run(tmp_path, capsys, monkeypatch, options, missing,
+                                                message):
+    path = tmp_path / "t.toml"
+    path.write_text(GOOD + '[figure]\nx = "alpha"\n')
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == missing else real(name, *a))
+    monkeypatch.setattr("granmix_sym.scenes.cli.run", lambda *a, **k: pytest.fail("ran"))
+    assert main([str(path), "--out", str(tmp_path / "out"), *options]) == 2
+    assert capsys.readouterr().err.startswith(f"error: {message}")
+
+
+def test_dask_without_its_extra_exits_2(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import fails as if absent
+    path = tmp_path / "t.toml"
+    path.write_text(GOOD)
+    assert main([str(path), "--out", str(tmp_path / "out"), "--dask"]) == 2
+    assert capsys.readouterr().err == ("error: --dask needs the 'dask' extra: pip install "
+                                       "'granmix_sym[dask]'\n")

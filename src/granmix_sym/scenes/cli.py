@@ -16,7 +16,7 @@ from pathlib import Path
 
 from granmix_sym.scenes.runner import SceneResult, run
 from granmix_sym.scenes.spec import FORMATS, load
-from granmix_sym.scenes.writers import write
+from granmix_sym.scenes.writers import check_extras, write
 
 PROG = "granmix run"
 
@@ -74,9 +74,10 @@ def _run(args: argparse.Namespace) -> int:
     except OSError as error:
         raise ValueError(f"cannot create the output directory {str(directory)!r}: "
                          f"{error.strerror}") from None
+    formats = tuple(args.formats) if args.formats else scene.formats
+    check_extras(formats, figure=scene.figure is not None and not args.no_figure)
     result = run(scene, dask=args.dask)
-    paths = write(result, directory, tuple(args.formats) if args.formats else None,
-                  figure=not args.no_figure)
+    paths = write(result, directory, formats, figure=not args.no_figure)
     if not args.quiet:
         print(f"scene {scene.name}: {result.scene.sweep.size} sweep points")
         print(trace_table(result))

@@ -23,9 +23,9 @@ def client(address: str | None):
     """A distributed Client: connected to ``address``, or on a new local cluster."""
     try:
         from dask.distributed import Client, LocalCluster
-    except ImportError as error:
-        raise RuntimeError("--dask needs the 'dask' extra: pip install 'granmix_sym[dask]'"
-                           ) from error
+    except ImportError:
+        raise ValueError("--dask needs the 'dask' extra: pip install 'granmix_sym[dask]'"
+                         ) from None
     if address:
         try:
             return Client(address, timeout=CONNECT_TIMEOUT)

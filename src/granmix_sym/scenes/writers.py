@@ -9,6 +9,7 @@ axes, a JSON array of booleans, a netCDF variable; the figure leaves unconverged
 from __future__ import annotations
 
 import csv
+import importlib.util
 import itertools
 import json
 import math
@@ -168,6 +169,23 @@ def _curves(result: SceneResult, value: np.ndarray, x_axis: int) -> list[tuple[s
     name = list(result.axes)[other]
     moved = np.moveaxis(value, other, 0)
     return [(f", {name} = {v:g}", moved[k]) for k, v in enumerate(result.axes[name])]
+
+
+EXTRAS = {"netcdf": ("netcdf", ("xarray", "netCDF4")), "figure": ("figures", ("matplotlib",))}
+"""Output -> (the extra of granmix_sym that provides it, the modules it needs)."""
+
+
+def check_extras(formats: tuple[str, ...], figure: bool) -> None:
+    """ValueError naming the output and its extra if a module it needs is not installed (called
+    before a run, so that a missing extra never costs a result)."""
+    wanted = [*formats, *(["figure"] if figure else [])]
+    for output in wanted:
+        extra, modules = EXTRAS.get(output, ("", ()))
+        missing = [m for m in modules if importlib.util.find_spec(m) is None]
+        if missing:
+            raise ValueError(f"{output} output needs {', '.join(missing)} (the {extra!r} extra: "
+                             f"pip install 'granmix_sym[{extra}]'); or leave it out "
+                             "(--formats, --no-figure)")
 
 
 WRITERS = {"csv": ("csv", write_csv), "json": ("json", write_json),
