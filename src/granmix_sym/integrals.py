@@ -28,6 +28,7 @@ THETA_RANGE = (1e-50, 1e50)
 finite for d <= D_MAX (tests/test_bad_input.py); outside, Lambda_i ~ theta_i^(-5/2) and its
 Sonine parts overflow (NaN from theta ~ 1e-100 or 1e110 on)."""
 
+
 def species_sums(module, table: PairTable, **kwargs) -> dict[str, np.ndarray]:
     """The species sums a generated module declares (its ``assemble``), at the pair table."""
     return module.assemble(table, evaluate(module, *table.kernel_args()), **kwargs)
