@@ -91,3 +91,12 @@ def test_the_unconverged_case_has_absurd_values_that_the_flag_covers(capsys):
     granmix(["transport", *NOT_CONVERGED["sonine-3.21 without solution"], "--json"])
     data = json.loads(capsys.readouterr().out)
     assert abs(data["varpi"][0]) > 1e5 and data["converged"] is False
+
+
+def test_help_documents_the_dimensions_and_exit_status(capsys):
+    with pytest.raises(SystemExit) as exc:
+        granmix(["transport", "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert "--dim: an integer in [2, 64]" in out
+    assert "Exit status: 0 done, 1 the HCS solve did not converge" in out

@@ -17,7 +17,7 @@ import numpy as np
 
 from granmix_sym.cliargs import add_mixture_arguments, json_ready, mixture_from_args
 from granmix_sym.hcs import APPROXIMATIONS, hcs
-from granmix_sym.mixture import Mixture
+from granmix_sym.mixture import D_MAX, Mixture
 from granmix_sym.transport._common import D_MIN
 from granmix_sym.transport.bulk import bulk_viscosity
 from granmix_sym.transport.diffusion import diffusion
@@ -42,7 +42,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "numbers as null)")
 
 
-EPILOG = f"""--dim: an integer >= {D_MIN} (no shear in one dimension); phi > 0 needs --dim 2 or 3.
+EPILOG = f"""--dim: an integer in [{D_MIN}, {D_MAX}] (no shear in one dimension); phi > 0 needs
+--dim 2 or 3 (chi_ij of Eqs. 3.25, 7.25).
 Exit status: 0 done, 1 the HCS solve did not converge (coefficients printed, flagged
 "converged": false, and meaningless), 2 bad input."""
 
@@ -50,7 +51,8 @@ Exit status: 0 done, 1 the HCS solve did not converge (coefficients printed, fla
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the `transport` subcommand to an argparse subparsers object."""
     p = subparsers.add_parser("transport", help="transport coefficients (review Secs. 5-7)",
-                              description=__doc__.splitlines()[0], epilog=EPILOG)
+                              description=__doc__.splitlines()[0], epilog=EPILOG,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
     add_arguments(p)
     p.set_defaults(func=lambda args: run(args, p))
     return p
