@@ -2,9 +2,12 @@
 
 `register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
 ``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
-``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 1 a file could not
-be written, 2 bad scene file or an output directory that cannot be written (checked before the
-run: every existing part of its path a directory, new files possible in the deepest one).
+``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 1 done but some
+sweep points did not converge (the files are written, their rows flagged converged = 0; one
+summary line on stderr) or a file could not be written, 2 bad scene file or environment
+(FILE:LINE: key KEY: message, or the option or variable at fault) or an output directory that
+cannot be written (checked before the run: every existing part of its path a directory, new
+files possible in the deepest one), 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -15,10 +18,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from granmix_sym.scenes.errors import SceneError
 from granmix_sym.scenes.runner import SceneResult, run
 from granmix_sym.scenes.spec import FORMATS, load
-from granmix_sym.scenes.writers import write
+from granmix_sym.scenes.writers import check_extras, write
+
+PROG = "granmix run"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -73,23 +77,30 @@ def unwritable(directory: Path) -> str | None:
 
 
 def run_command(args: argparse.Namespace) -> int:
-    """Run the subcommand for parsed arguments; returns the exit code."""
+    """Run the subcommand for parsed arguments; returns the exit code (module docstring)."""
     try:
-        scene = load(args.scene)
-        directory = args.out or Path(scene.directory)
-        problem = unwritable(directory)
-        if problem is not None and args.out is not None:
-            print(f"error: --out {args.out}: {problem}", file=sys.stderr)
-            return 2
-        if problem is not None:
-            raise scene.error(f"output directory {directory}: {problem}", ("output", "directory"))
-        result = run(scene, dask=args.dask)
-    except SceneError as error:
+        return _run(args)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except ValueError as error:  # SceneError, $GRANMIX_THREADS, an unreachable scheduler
         print(f"error: {error}", file=sys.stderr)
         return 2
+
+
+def _run(args: argparse.Namespace) -> int:
+    scene = load(args.scene)
+    directory = args.out or Path(scene.directory)
+    problem = unwritable(directory)  # before the run: a result is never lost to it
+    if problem is not None and args.out is not None:
+        raise ValueError(f"--out {args.out}: {problem}")
+    if problem is not None:
+        raise scene.error(f"output directory {directory}: {problem}", ("output", "directory"))
+    formats = tuple(args.formats) if args.formats else scene.formats
+    check_extras(formats, figure=scene.figure is not None and not args.no_figure)
+    result = run(scene, dask=args.dask)
     try:
-        paths = write(result, directory, tuple(args.formats) if args.formats else None,
-                      figure=not args.no_figure)
+        paths = write(result, directory, formats, figure=not args.no_figure)
     except OSError as error:
         print(f"error: cannot write into {directory}: {error}", file=sys.stderr)
         return 1
@@ -98,6 +109,10 @@ def run_command(args: argparse.Namespace) -> int:
         print(trace_table(result))
     for path in paths:
         print(f"wrote {path}")
+    summary = result.summary()
+    if summary is not None:
+        print(f"{PROG}: {summary}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -22,6 +22,7 @@ from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     Context,
+    check_arguments,
     largest,
     whole_batch_backend,
 )
@@ -73,6 +74,7 @@ def bulk_viscosity(mixture: Mixture, approximation: str = "maxwellian", *,
     gamma_i come from ``granmix_sym.hcs(mixture, approximation)``. config: the runtime
     configuration (granmix_sym.config; None: the default).
     """
+    check_arguments(mixture, approximation)
     config = resolve(config)
     return by_chunks(mixture, partial(_bulk_viscosity, approximation=approximation,
                                       backend=whole_batch_backend(mixture, config),

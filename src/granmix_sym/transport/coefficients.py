@@ -5,10 +5,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import partial
 
+import numpy as np
+
 from granmix_sym.config import RuntimeConfig, resolve
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import Context, whole_batch_backend
+from granmix_sym.transport._common import Context, check_arguments, whole_batch_backend
 from granmix_sym.transport.bulk import BulkViscosity, bulk_from_state
 from granmix_sym.transport.diffusion import Diffusion, diffusion_from_state
 from granmix_sym.transport.sensitivity import hcs_state
@@ -23,11 +25,18 @@ class TransportCoefficients:
     shear: ShearViscosity
     diffusion: Diffusion | None
 
+    @property
+    def converged(self) -> np.ndarray:
+        """(...) whether the HCS solve shared by all coefficients converged for that element
+        (where it did not, every coefficient of the element is meaningless)."""
+        return np.asarray(self.bulk.converged)
+
 
 def transport_coefficients(mixture: Mixture, approximation: str = "maxwellian", *,
                            config: RuntimeConfig | None = None) -> TransportCoefficients:
     """bulk_viscosity, shear_viscosity and (dilute) diffusion with one HCS solve (Eq. 6.1).
     config: the runtime configuration (granmix_sym.config; None: the default)."""
+    check_arguments(mixture, approximation)
     config = resolve(config)
     return by_chunks(mixture, partial(_coefficients, approximation=approximation,
                                       with_diffusion=mixture.dilute,

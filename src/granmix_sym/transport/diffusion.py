@@ -30,6 +30,7 @@ from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
 from granmix_sym.transport._common import (
     Context,
+    check_arguments,
     largest,
     whole_batch_backend,
 )
@@ -101,6 +102,7 @@ def diffusion(mixture: Mixture, equipartition: bool = False,
     rate of species 1 at gamma = 1, Eqs. 6.7-6.8) with its derivatives at fixed gamma.
     config: the runtime configuration (granmix_sym.config; None: the default).
     """
+    check_arguments(mixture, approximation, equipartition)
     _require_dilute(mixture)
     config = resolve(config)
     return by_chunks(mixture, partial(_diffusion, equipartition=equipartition,
@@ -134,6 +136,7 @@ def tracer_diffusion(mixture: Mixture, equipartition: bool = False,
     equipartition=True uses gamma = 1 and the mixture cooling rate (the excess gas's, Eq. 6.11.2).
     config: the runtime configuration (granmix_sym.config; None: the default).
     """
+    check_arguments(mixture, approximation, equipartition)
     _require_dilute(mixture)
     x = np.array(mixture.fractions)
     rest = 1.0 - x[..., 0]

@@ -30,7 +30,7 @@ from granmix_sym.generated import zeta0 as _zeta0
 from granmix_sym.linalg import solve
 from granmix_sym.mixture import Mixture
 from granmix_sym.parallel import by_chunks
-from granmix_sym.transport._common import Context, whole_batch_backend
+from granmix_sym.transport._common import Context, check_arguments, whole_batch_backend
 from granmix_sym.transport.sensitivity import State, hcs_state
 
 
@@ -63,6 +63,7 @@ def shear_viscosity(mixture: Mixture, equipartition: bool = False,
                     config: RuntimeConfig | None = None) -> ShearViscosity:
     """eta*, first Sonine (module docstring); equipartition=True: gamma_i = 1 (Sec. 6 figures).
     config: the runtime configuration (granmix_sym.config; None: the default)."""
+    check_arguments(mixture, approximation, equipartition)
     config = resolve(config)
     return by_chunks(mixture, partial(_shear_viscosity, equipartition=equipartition,
                                       approximation=approximation,
