@@ -115,7 +115,7 @@ CASES = [
     ("run threads abc", ["run", "{tmp}/good.toml", "--out", "{tmp}/out"],
      {"GRANMIX_THREADS": "abc"}, 2, "GRANMIX_THREADS"),
     ("run out under a file", ["run", "{tmp}/good.toml", "--out", "{tmp}/good.toml/out"], {}, 2,
-     "cannot create the output directory"),
+     "good.toml is not a directory"),
     ("run format", ["run", "{tmp}/good.toml", "--formats", "xlsx"], {}, 2, "--formats"),
     # the control: the good scene runs, so each bad scene fails for its own fault only
     ("run the good scene", ["run", "{tmp}/good.toml", "--out", "{tmp}/ok", "--quiet"], {}, 0,
