@@ -4,7 +4,7 @@ VENV    := .venv
 VPY     := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 
-.PHONY: all demo test check generate bench figures latex lint clean-venv
+.PHONY: all demo test check generate bench figures latex docs lint clean-venv
 
 all: generate
 
@@ -34,8 +34,26 @@ bench: $(STAMP)
 figures: $(STAMP)
 	$(VPY) -m granmix_sym.figures
 
+# Debian's TeX packages when pdflatex is absent (a fresh machine; root, as on CI)
+TEX_PACKAGES := texlive-latex-base texlive-latex-recommended
 latex: generate
+	command -v pdflatex >/dev/null || { apt-get update -q && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $(TEX_PACKAGES); }
 	$(VPY) -m granmix_sym.codegen --latex-pdf
+
+# the documentation site (docs/_build/html), offline: MathJax from the npm registry is
+# served by the site itself; warnings are errors; tutorials are executed
+DOCS_STAMP := $(VENV)/.docs-installed
+MATHJAX    := build/docs-static/mathjax/tex-chtml.js
+$(DOCS_STAMP): $(STAMP)
+	$(VPY) -m pip install -q -e '.[dev,docs]'
+	touch $(DOCS_STAMP)
+$(MATHJAX):
+	npm install --silent --no-audit --no-fund --prefix build/docs-npm mathjax@3
+	rm -rf build/docs-static && mkdir -p build/docs-static
+	cp -r build/docs-npm/node_modules/mathjax/es5 build/docs-static/mathjax
+docs: $(DOCS_STAMP) $(MATHJAX) figures
+	$(VPY) -m sphinx -W --keep-going -q -b html -j 1 docs docs/_build/html
 
 lint: $(STAMP)
 	$(VPY) -m ruff check src derivations tests bench
