@@ -35,7 +35,7 @@ figures: $(STAMP)
 	$(VPY) -m granmix_sym.figures
 
 # Debian's TeX packages when pdflatex is absent (a fresh machine; root, as on CI)
-TEX_PACKAGES := texlive-latex-base texlive-latex-recommended
+TEX_PACKAGES := texlive-latex-base
 latex: generate
 	command -v pdflatex >/dev/null || { apt-get update -q && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $(TEX_PACKAGES); }

@@ -20,10 +20,11 @@ from kernel_checks import compare_kernel_to_mpmath, load_module, random_points
 
 from granmix_sym.codegen import render
 from granmix_sym.codegen.__main__ import build_pdf, generate, load_derivation
+from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
 from granmix_sym.codegen.manifest import read_manifest, shared_input_hash
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
 from granmix_sym.symbolic.store import Derivation, Output
-from granmix_sym.symbolic.symbols import d, theta_i
+from granmix_sym.symbolic.symbols import alpha, d, mu, theta_i, theta_j
 
 _HEAD = """\
 import sympy as sp
@@ -411,8 +412,13 @@ def test_latex_notation(fixture_tree):
 def test_long_latex_is_broken_into_lines(fixture_tree):
     _, out = fixture_tree
     tex = (out / "latex" / "mixed.tex").read_text()
-    block = tex.split(r"\begin{multline}")[1].split(r"\end{multline}")[0]
-    lines = block.strip().split("\\\\\n")
+    # the fixture's expanded polynomial is printed factored in the review's groupings
+    block = tex.split(r"\label{eq:mixed:long}")[1].split(r"\end{equation}")[0]
+    assert r"\left(1 + \alpha_{ij}\right)^{3} \left(\theta_i + \theta_j\right)^{4}" in block
+    # what stays long is broken at the signs of its sums, its long sum factors opened
+    poly = sp.expand((1 + alpha) ** 3 * (theta_i + theta_j) ** 4 * mu**2 * (2 - mu))
+    lines = equation_lines(PaperLatexPrinter(), poly / theta_j**2 * sp.pi ** ((d - 1) / 2))
+    block = "\\\\\n".join(lines)
     assert len(lines) > 2
     assert r"\Bigl[" in block and r"\Bigr]" in block and r"\left" not in block.split(r"\Bigl[")[1]
 

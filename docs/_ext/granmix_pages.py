@@ -31,7 +31,7 @@ PAPER_TESTS = ("test_paper_forms.py",)
 """Test files that compare kernels with the review's printed closed forms."""
 
 _EQUATION = re.compile(
-    r"\n\n(?P<doc>[^\n]*)\n\\begin\{(?P<env>equation|multline)\}"
+    r"\n(?P<doc>[^\n]*)\n\\begin\{(?P<env>equation|multline)\}"
     r"\\label\{eq:[^:}]+:(?P<out>[^}]+)\}\n(?P<body>.*?)\n\\end\{(?P=env)\}",
     re.S,
 )
@@ -41,15 +41,20 @@ _TEX_TEXT = {
 }
 
 
-def tex_outputs(tex: str) -> list[tuple[str, str, list[str]]]:
-    """(output name, description, LaTeX lines) of every equation of a kernel's .tex file."""
-    found = []
+def tex_outputs(tex: str, outputs: list[str]) -> list[tuple[str, str, list[list[str]]]]:
+    """(output name, description, equations) of every output of a kernel's .tex file; the
+    equations are the output's LaTeX lines, then those of each named sub-expression it is the
+    first to use (the blocks after it whose label is not an output)."""
+    found: list[tuple[str, str, list[list[str]]]] = []
     for m in _EQUATION.finditer(tex):
+        lines = [line.strip().removesuffix(r"\\").rstrip() for line in m["body"].splitlines()]
+        if m["out"] not in outputs:
+            found[-1][2].append(lines)
+            continue
         doc = m["doc"]
         for escaped, plain in _TEX_TEXT.items():
             doc = doc.replace(escaped, plain)
-        lines = [line.strip().removesuffix(r"\\").rstrip() for line in m["body"].splitlines()]
-        found.append((m["out"], doc, lines))
+        found.append((m["out"], doc, [lines]))
     return found
 
 
@@ -120,23 +125,24 @@ def formula_page(entry: dict, tex: str, definition: str) -> str:
         for i in entry["inputs"]
     ]
     out += ["", "## Outputs, in the review's notation", ""]
-    outputs = tex_outputs(tex)
+    outputs = tex_outputs(tex, entry["outputs"])
     if [o for o, _, _ in outputs] != entry["outputs"]:
         raise ValueError(f"generated/latex/{name}.tex does not match the manifest's outputs")
-    for output, doc, lines in outputs:
-        env = "equation*" if len(lines) == 1 else "multline*"
-        out += [
-            f"`{output}`: {doc}",
-            "",
-            "```{math}",
-            ":nowrap:",
-            "",
-            rf"\begin{{{env}}}",
-            " \\\\\n".join(lines),
-            rf"\end{{{env}}}",
-            "```",
-            "",
-        ]
+    for output, doc, equations in outputs:
+        out += [f"`{output}`: {doc}", ""]
+        for k, lines in enumerate(equations):
+            env = "equation*" if len(lines) == 1 else "multline*"
+            out += [
+                *(["with", ""] if k else []),
+                "```{math}",
+                ":nowrap:",
+                "",
+                rf"\begin{{{env}}}",
+                " \\\\\n".join(lines),
+                rf"\end{{{env}}}",
+                "```",
+                "",
+            ]
     modules = sorted(f for f in entry["files"] if f.endswith(".py"))
     out += [
         "## Kernel",
@@ -199,8 +205,12 @@ def formula_pages() -> dict[str, str]:
         "",
         "One page per derivation of `derivations/`: its definition, the review's equation "
         "numbers, every output in the review's notation (as `make latex` prints it), the "
-        "inputs, the size of the NumPy kernel and the tests that check it. The pages are "
-        "generated from `generated/MANIFEST.json` and `generated/latex/` at every build.",
+        "inputs, the size of the NumPy kernel and the tests that check it. The sums "
+        r"$(1 + \alpha_{ij})$ and $(\theta_i + \theta_j)$ are kept as the review groups them; "
+        "$P_k$ are polynomials defined after their first use. The pages are generated from "
+        "`generated/MANIFEST.json` and `generated/latex/` at every build; "
+        "`tests/test_latex_forms.py` checks that every printed form equals the derivation's "
+        "expression.",
         "",
         *rows,
         "",

@@ -1,5 +1,16 @@
 """LaTeX in the review's notation, and line breaking of long results for ``multline``.
 
+:func:`paper_form` rewrites a result in the groupings of the review before it is printed:
+``(1 + alpha_ij)`` and ``(theta_i + theta_j)`` become units of their own, the result is
+factored (which also cancels rational functions of d, ``(d + 3)/(2 d + 6) -> 1/2``), and the
+coefficients of the powers of ``(1 + alpha_ij)`` in its long polynomial factors are factored
+in turn. :func:`name_subexpressions` replaces the polynomial factors that stay long by named
+symbols ``P_1, P_2, ...`` printed on their own. The printed forms are SymPy expressions whose
+``doit()`` (after substituting the named sub-expressions) is the derivation's expression;
+tests/test_latex_forms.py checks that, so the factoring can never change the mathematics. The
+NumPy kernels are planned from the derivation's expressions as derived (their CSE), never
+from these forms.
+
 :class:`PaperLatexPrinter` is SymPy's LaTeX printer with the review's conventions: subscripts
 without braces when they are one character (``theta_i -> \\theta_i``, ``mu_ji -> \\mu_{ji}``),
 a leading positive constant in sums (``1 + \\alpha_{ij}``) except in sums of the dimension
@@ -17,13 +28,129 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter, translate
 from sympy.printing.precedence import PRECEDENCE
 
-from granmix_sym.symbolic.symbols import d
+from granmix_sym.symbolic.symbols import alpha, d, theta_i, theta_j
 
 LINE_WIDTH = 150
 """Characters of LaTeX source per displayed line (a proxy for the printed width)."""
 
 OPEN_MIN = 40
 """Sum factors of a long product printing longer than this are opened with brackets."""
+
+NAME_MIN = LINE_WIDTH
+"""Polynomial factors printing longer than this become named sub-expressions."""
+
+
+
+class Grouping(sp.Symbol):
+    """A sum of the review kept as one unit (``1 + alpha_ij``, ``theta_i + theta_j``): a
+    positive symbol that :class:`PaperLatexPrinter` prints as the parenthesised sum."""
+
+    def __new__(cls, name: str, value: sp.Expr) -> Grouping:
+        obj = super().__new__(cls, name, positive=True)
+        obj.value = value
+        return obj
+
+    def __getnewargs_ex__(self):
+        return ((self.name, self.value), {})
+
+    @classmethod
+    def class_key(cls):
+        """Ordered among the symbols by name (after mu_ji), not as a class of its own."""
+        return sp.Symbol.class_key()
+
+
+_ONE_PLUS_ALPHA = Grouping("one_plus_alpha_ij", 1 + alpha)
+_THETA_SUM = Grouping("theta_i_plus_theta_j", theta_i + theta_j)
+GROUPINGS = {_ONE_PLUS_ALPHA: _ONE_PLUS_ALPHA.value, _THETA_SUM: _THETA_SUM.value}
+"""The review's groupings: symbol -> the sum it stands for."""
+
+
+def unfold(form: sp.Expr, definitions: list[tuple[sp.Symbol, sp.Expr]] = ()) -> sp.Expr:
+    """A printed form as a plain expression: named sub-expressions and groupings substituted."""
+    for symbol, value in reversed(list(definitions)):
+        form = form.xreplace({symbol: value})
+    return form.xreplace(GROUPINGS)
+
+
+def paper_form(expr: sp.Expr) -> sp.Expr:
+    """``expr`` factored in the review's groupings; ``paper_form(expr).doit() == expr``.
+
+    Candidates: alpha_ij -> (1 + alpha_ij) - 1 and one of theta_i -> (theta_i + theta_j) -
+    theta_j, theta_j -> (theta_i + theta_j) - theta_i or neither, each factored with the
+    substituted temperature restored where it stands alone; the one with the fewest
+    operations wins (the first on ties).
+    """
+    expr = sp.sympify(expr)
+    if not expr.free_symbols & {alpha, theta_i, theta_j}:
+        return sp.factor(expr)
+    base = expr.xreplace({alpha: _ONE_PLUS_ALPHA - 1})
+    candidates = [
+        _restore(sp.factor(base.xreplace(sub)), sub)
+        for sub in ({}, {theta_i: _THETA_SUM - theta_j}, {theta_j: _THETA_SUM - theta_i})
+        if not sub or expr.has(*sub)
+    ]
+    return _collect_factors(min(candidates, key=sp.count_ops))
+
+
+def _restore(expr: sp.Expr, sub: dict[sp.Symbol, sp.Expr]) -> sp.Expr:
+    """Put the substituted temperature back where ``(theta_i + theta_j) - theta_k`` stands
+    alone (a base of a power or a factor)."""
+    for symbol, value in sub.items():
+        expr = expr.replace(lambda e, v=value: e.is_Add and e == v, lambda e, s=symbol: s)
+        expr = expr.replace(lambda e, v=value: e.is_Add and e == -v, lambda e, s=symbol: -s)
+    return expr
+
+
+def _collect_factors(expr: sp.Expr) -> sp.Expr:
+    """Every polynomial factor collected in powers of (1 + alpha), each coefficient factored
+    and its sum factors collected in powers of (theta_i + theta_j), coefficients factored;
+    each step only where it is not longer."""
+
+    def shorter(new: sp.Expr, old: sp.Expr) -> sp.Expr:
+        return new if sp.count_ops(new) <= sp.count_ops(old) else old
+
+    def by_theta_sum(coeff: sp.Expr) -> sp.Expr:
+        factors = sp.Mul.make_args(sp.factor(coeff))
+        return sp.Mul(*(
+            shorter(sp.collect(sp.expand(f), _THETA_SUM, func=sp.factor), f) if f.is_Add else f
+            for f in factors
+        ))
+
+    def collected(factor: sp.Expr) -> sp.Expr:
+        base, exp = factor.as_base_exp()
+        if not base.is_Add or not base.has(_ONE_PLUS_ALPHA, _THETA_SUM):
+            return factor
+        new = sp.collect(sp.expand(base), _ONE_PLUS_ALPHA, func=by_theta_sum)
+        return shorter(new, base) ** exp
+
+    if expr.is_Mul:
+        return sp.Mul(*(collected(f) for f in expr.args))
+    return collected(expr)
+
+
+def name_subexpressions(
+    printer: PaperLatexPrinter, forms: list[sp.Expr], width: int = NAME_MIN
+) -> tuple[list[sp.Expr], list[tuple[sp.Symbol, sp.Expr]]]:
+    """Replace the polynomial factors of ``forms`` printing longer than ``width`` characters
+    by symbols P_1, P_2, ... (equal factors share one name, numbered in order of first use).
+
+    Returns the forms with the names and the (name, factor) definitions. Substituting the
+    definitions back gives the forms.
+    """
+    names: dict[sp.Expr, sp.Symbol] = {}
+
+    def name(factor: sp.Expr) -> sp.Expr:
+        base, exp = factor.as_base_exp()
+        if not base.is_Add or len(printer.doprint(base)) <= width:
+            return factor
+        if base not in names:
+            names[base] = sp.Symbol(f"P_{len(names) + 1}")
+        return names[base] ** exp
+
+    renamed = [
+        sp.Mul(*(name(f) for f in form.args)) if form.is_Mul else name(form) for form in forms
+    ]
+    return renamed, [(symbol, base) for base, symbol in names.items()]
 
 
 class PaperLatexPrinter(LatexPrinter):
@@ -33,6 +160,8 @@ class PaperLatexPrinter(LatexPrinter):
         super().__init__({"fold_frac_powers": True})
 
     def _print_Symbol(self, expr: sp.Symbol, style: str = "plain") -> str:
+        if isinstance(expr, Grouping):
+            return rf"\left({self._print(expr.value)}\right)"
         base, sep, sub = expr.name.partition("_")
         if not sep or not base.isalpha() or not sub.isalnum():
             return super()._print_Symbol(expr, style)
@@ -53,6 +182,8 @@ class PaperLatexPrinter(LatexPrinter):
         return super()._print_gamma(factored, exp)
 
     def _print_Pow(self, expr: sp.Pow) -> str:
+        if isinstance(expr.base, Grouping) and expr.exp == sp.S.Half:
+            return rf"\sqrt{{{self._print(expr.base.value)}}}"
         if expr.exp.is_Number:
             return super()._print_Pow(expr)
         exp = sp.factor_terms(expr.exp)

@@ -21,7 +21,12 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
-from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
+from granmix_sym.codegen.latex_printer import (
+    PaperLatexPrinter,
+    equation_lines,
+    name_subexpressions,
+    paper_form,
+)
 from granmix_sym.codegen.manifest import GENERATOR_VERSION, sha256_bytes
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
 from granmix_sym.codegen.specialise import specialised_name
@@ -208,17 +213,31 @@ def numpy_source(
 
 
 def latex_source(derivation: Derivation, *, source: str = "", input_hash: str = "") -> str:
-    """The text of generated/latex/<name>.tex: a section with one equation per output."""
+    """The text of generated/latex/<name>.tex: a section with one equation per output, in
+    the review's groupings (latex_printer.paper_form), each followed by the named
+    sub-expressions it is the first to use."""
     printer = PaperLatexPrinter()
-    outputs = [
-        {
+    forms, definitions = name_subexpressions(
+        printer, [paper_form(out.expr) for out in derivation.outputs]
+    )
+    pending = dict(definitions)
+    outputs = []
+    for out, form in zip(derivation.outputs, forms, strict=True):
+        first_used = [symbol for symbol in pending if form.has(symbol)]
+        outputs.append({
             "name": out.name,
             "doc": out.doc,
             "symbol": out.latex,
-            "lines": equation_lines(printer, sp.sympify(out.expr)),
-        }
-        for out in derivation.outputs
-    ]
+            "lines": equation_lines(printer, form),
+            "subexpressions": [
+                {
+                    "name": str(symbol).replace("_", ""),
+                    "symbol": printer.doprint(symbol),
+                    "lines": equation_lines(printer, pending.pop(symbol)),
+                }
+                for symbol in first_used
+            ],
+        })
     template = _latex_env().get_template("latex_quantity.tex.j2")
     body = template.render(
         name=derivation.name,
@@ -227,6 +246,7 @@ def latex_source(derivation: Derivation, *, source: str = "", input_hash: str = 
         equations=derivation.equations,
         source=source,
         outputs=outputs,
+        named=bool(definitions),
     )
     return _with_header("%", body, source=source, input_hash=input_hash)
 
