@@ -61,6 +61,18 @@ def dom(page: str, tmp_path: Path) -> str:
     return _chromium(page, tmp_path, "--dump-dom").stdout
 
 
+def assert_typeset(html: str) -> None:
+    """MathJax typeset every formula of the page: no error box (merror), no undefined macro
+    (MathJax prints those in red), no TeX source left untypeset."""
+    assert "<mjx-container" in html
+    assert "<mjx-merror" not in html and "data-mjx-error" not in html
+    assert 'mathcolor="red"' not in html
+    untypeset = re.sub(r"<mjx-container.*?</mjx-container>", "", html, flags=re.S)
+    untypeset = re.sub(r"<(script|style)\b.*?</\1>", "", untypeset, flags=re.S)
+    for delimiter in (r"\begin{", r"\[", r"\("):
+        assert delimiter not in untypeset, delimiter
+
+
 @pytest.fixture(scope="module")
 def site():
     _require_site()
@@ -73,9 +85,12 @@ def test_formula_page_renders_its_math(site, tmp_path, kernel):
     manifest = json.loads((ROOT / "generated" / "MANIFEST.json").read_text())
     rendered = len(re.findall(r"<mjx-container[^>]*display=\"true\"", html))
     assert rendered >= len(manifest["kernels"][kernel]["outputs"])
-    assert "<mjx-merror" not in html and "data-mjx-error" not in html
-    untypeset = re.sub(r"<mjx-container.*?</mjx-container>", "", html, flags=re.S)
-    assert r"\begin{" not in untypeset     # MathJax replaced every TeX source
+    assert_typeset(html)
+
+
+@pytest.mark.parametrize("page", ["gallery/index.html", "units.html", "tutorials/errata.html"])
+def test_math_of_other_pages_renders(site, tmp_path, page):
+    assert_typeset(dom(page, tmp_path))
 
 
 def test_pages_load_nothing_from_outside_the_site(site):

@@ -25,7 +25,11 @@ GENERATED = ROOT / "generated"
 FIGURES = ROOT / "figures"
 SCENES = ROOT / "scenes"
 TESTS = ROOT / "tests"
-PAPER = ROOT.parent / "shared" / "paper" / "review-partial-temperatures.tex"
+DOCS = ROOT / "docs"
+PAPER_NAME = Path("shared") / "paper" / "review-partial-temperatures.tex"
+PAPER_CANDIDATES = (ROOT.parent / PAPER_NAME, ROOT.parent.parent / PAPER_NAME)
+"""Where the review may lie: shared/ beside the clone (CI, /work/main) or one level up (a
+worktree under /work/wt/)."""
 
 PAPER_TESTS = ("test_paper_forms.py",)
 """Test files that compare kernels with the review's printed closed forms."""
@@ -225,18 +229,43 @@ def formula_pages() -> dict[str, str]:
 
 
 def review_captions() -> dict[str, str]:
-    """The review's figure captions by label (empty when the review is not beside us)."""
-    if not PAPER.is_file():
+    """The review's figure captions by label, as MyST text (empty when the review is not
+    beside the repository)."""
+    paper = next((p for p in PAPER_CANDIDATES if p.is_file()), None)
+    if paper is None:
         return {}
     captions = {}
-    for figure in re.findall(r"\\begin\{figure\}(.*?)\\end\{figure\}", PAPER.read_text(), re.S):
+    for figure in re.findall(r"\\begin\{figure\}(.*?)\\end\{figure\}", paper.read_text(), re.S):
         label = re.search(r"\\label\{([^}]+)\}", figure)
-        caption = re.search(r"\\caption\{(.*)\}", figure, re.S)
+        caption = re.search(r"\\caption\{(.*)\}", re.sub(r"\\label\{[^}]+\}", "", figure), re.S)
         if label and caption:
-            text = re.sub(r"\\label\{[^}]+\}", "", caption[1])
-            text = text.replace(r"\al", r"\alpha").replace(r"\alphapha", r"\alpha")
-            captions[label[1]] = " ".join(text.split()).rstrip("}").strip()
+            captions[label[1]] = _caption_text(caption[1])
     return captions
+
+
+def _caption_text(tex: str) -> str:
+    """A caption's LaTeX as MyST: the review's macros expanded, references as numbers."""
+    text = re.sub(r"\\al(?![A-Za-z])", r"\\alpha", tex)
+    text = re.sub(r"\\eqref\{([^}]+)\}", r"(\1)", text)
+    text = re.sub(r"\\cite\{([^}]+)\}", r"[\1]", text)
+    text = text.replace("\\ ", " ").replace("~", " ")
+    return " ".join(text.split()).rstrip("}").strip()
+
+
+def figure_errata() -> dict[str, list[str]]:
+    """The bullets of docs/errata.md about a figure, by figure name: those that start with the
+    figure's name ("- etab, zetau: ...") or with "After Fig. <name>"."""
+    found: dict[str, list[str]] = {}
+    bullets = re.findall(r"^- (.*?)(?=^- |^#|\Z)", (DOCS / "errata.md").read_text(), re.S | re.M)
+    for bullet in bullets:
+        text = " ".join(bullet.split())
+        head = text.split(":", 1)[0]
+        after = re.match(r"After Fig\. ([\w]+)", head)
+        names = [after[1]] if after else [n.strip() for n in head.split(",")]
+        for name in names:
+            if re.fullmatch(r"\w+", name):
+                found.setdefault(name, []).append(text)
+    return found
 
 
 def _scene_comment(path: Path) -> str:
@@ -263,6 +292,7 @@ def gallery_page() -> str:
     if not images:
         raise ValueError("figures/ holds no image: run `make figures` before `make docs`")
     captions = review_captions()
+    errata = figure_errata()
     out = [
         "# Gallery of the review's figures",
         "",
@@ -283,6 +313,8 @@ def gallery_page() -> str:
         if label in captions:
             out += [f"**Review caption ({label}).** {captions[label]}", ""]
         comment = _scene_comment(scene_path)
+        for erratum in errata.get(label, []):
+            out += [f"**Erratum** ([errata](../errata.md)). {erratum}", ""]
         out += [
             f"**Our reading** (`scenes/{scene_path.name}`). {comment}",
             "",
