@@ -28,7 +28,7 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter, translate
 from sympy.printing.precedence import PRECEDENCE
 
-from granmix_sym.symbolic.symbols import alpha, d, theta_i, theta_j
+from granmix_sym.symbolic.symbols import alpha, d, mu, theta_i, theta_j
 
 LINE_WIDTH = 150
 """Characters of LaTeX source per displayed line (a proxy for the printed width)."""
@@ -42,16 +42,17 @@ NAME_MIN = LINE_WIDTH
 
 
 class Grouping(sp.Symbol):
-    """A sum of the review kept as one unit (``1 + alpha_ij``, ``theta_i + theta_j``): a
-    positive symbol that :class:`PaperLatexPrinter` prints as the parenthesised sum."""
+    """A quantity of the review kept as one unit (``1 + alpha_ij``, ``theta_i + theta_j``,
+    ``mu_ij = 1 - mu_ji``): a positive symbol that :class:`PaperLatexPrinter` prints as the
+    parenthesised sum, or as ``tex`` when given."""
 
-    def __new__(cls, name: str, value: sp.Expr) -> Grouping:
+    def __new__(cls, name: str, value: sp.Expr, tex: str = "") -> Grouping:
         obj = super().__new__(cls, name, positive=True)
-        obj.value = value
+        obj.value, obj.tex = value, tex
         return obj
 
     def __getnewargs_ex__(self):
-        return ((self.name, self.value), {})
+        return ((self.name, self.value, self.tex), {})
 
     @classmethod
     def class_key(cls):
@@ -61,8 +62,9 @@ class Grouping(sp.Symbol):
 
 _ONE_PLUS_ALPHA = Grouping("one_plus_alpha_ij", 1 + alpha)
 _THETA_SUM = Grouping("theta_i_plus_theta_j", theta_i + theta_j)
-GROUPINGS = {_ONE_PLUS_ALPHA: _ONE_PLUS_ALPHA.value, _THETA_SUM: _THETA_SUM.value}
-"""The review's groupings: symbol -> the sum it stands for."""
+_MU_IJ = Grouping("mu_ij", 1 - mu, r"\mu_{ij}")
+GROUPINGS = {g: g.value for g in (_ONE_PLUS_ALPHA, _THETA_SUM, _MU_IJ)}
+"""The review's groupings: symbol -> the expression it stands for."""
 
 
 def unfold(form: sp.Expr, definitions: list[tuple[sp.Symbol, sp.Expr]] = ()) -> sp.Expr:
@@ -73,12 +75,13 @@ def unfold(form: sp.Expr, definitions: list[tuple[sp.Symbol, sp.Expr]] = ()) -> 
 
 
 def paper_form(expr: sp.Expr) -> sp.Expr:
-    """``expr`` factored in the review's groupings; ``paper_form(expr).doit() == expr``.
+    """``expr`` factored in the review's groupings; ``unfold(paper_form(expr)) == expr``.
 
     Candidates: alpha_ij -> (1 + alpha_ij) - 1 and one of theta_i -> (theta_i + theta_j) -
     theta_j, theta_j -> (theta_i + theta_j) - theta_i or neither, each factored with the
     substituted temperature restored where it stands alone; the one with the fewest
-    operations wins (the first on ties).
+    operations wins (the first on ties). A sum of (1 + alpha_ij) and a number is written
+    with alpha_ij, a sum 1 - mu_ji left standing as mu_ij.
     """
     expr = sp.sympify(expr)
     if not expr.free_symbols & {alpha, theta_i, theta_j}:
@@ -89,12 +92,18 @@ def paper_form(expr: sp.Expr) -> sp.Expr:
         for sub in ({}, {theta_i: _THETA_SUM - theta_j}, {theta_j: _THETA_SUM - theta_i})
         if not sub or expr.has(*sub)
     ]
-    return _collect_factors(min(candidates, key=sp.count_ops))
+    best = _collect_factors(min(candidates, key=sp.count_ops))
+    best = best.replace(  # (1 + alpha) - 2 is alpha - 1
+        lambda e: e.is_Add and e.free_symbols == {_ONE_PLUS_ALPHA},
+        lambda e: e.xreplace({_ONE_PLUS_ALPHA: 1 + alpha}),
+    )
+    return _restore(best, {_MU_IJ: 1 - mu})
 
 
 def _restore(expr: sp.Expr, sub: dict[sp.Symbol, sp.Expr]) -> sp.Expr:
-    """Put the substituted temperature back where ``(theta_i + theta_j) - theta_k`` stands
-    alone (a base of a power or a factor)."""
+    """Replace each sum equal to a value of ``sub`` (or its negative) by its symbol: the
+    substituted temperature where ``(theta_i + theta_j) - theta_k`` stands alone, mu_ij for
+    ``1 - mu_ji``."""
     for symbol, value in sub.items():
         expr = expr.replace(lambda e, v=value: e.is_Add and e == v, lambda e, s=symbol: s)
         expr = expr.replace(lambda e, v=value: e.is_Add and e == -v, lambda e, s=symbol: -s)
@@ -161,7 +170,7 @@ class PaperLatexPrinter(LatexPrinter):
 
     def _print_Symbol(self, expr: sp.Symbol, style: str = "plain") -> str:
         if isinstance(expr, Grouping):
-            return rf"\left({self._print(expr.value)}\right)"
+            return expr.tex or rf"\left({self._print(expr.value)}\right)"
         base, sep, sub = expr.name.partition("_")
         if not sep or not base.isalpha() or not sub.isalnum():
             return super()._print_Symbol(expr, style)
@@ -183,7 +192,7 @@ class PaperLatexPrinter(LatexPrinter):
 
     def _print_Pow(self, expr: sp.Pow) -> str:
         if isinstance(expr.base, Grouping) and expr.exp == sp.S.Half:
-            return rf"\sqrt{{{self._print(expr.base.value)}}}"
+            return rf"\sqrt{{{expr.base.tex or self._print(expr.base.value)}}}"
         if expr.exp.is_Number:
             return super()._print_Pow(expr)
         exp = sp.factor_terms(expr.exp)
