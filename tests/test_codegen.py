@@ -23,10 +23,11 @@ from granmix_sym.codegen.derivations import load_derivation
 from granmix_sym.codegen.generation import generate
 from granmix_sym.codegen.input_hash import PACKAGE_DIR, input_hashes, shared_input_hash
 from granmix_sym.codegen.latex_pdf import build_pdf
+from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
 from granmix_sym.manifest import read_manifest
 from granmix_sym.symbolic.store import Derivation, Output
-from granmix_sym.symbolic.symbols import d, theta_i
+from granmix_sym.symbolic.symbols import alpha, d, mu, theta_i, theta_j
 
 _HEAD = """\
 import sympy as sp
@@ -385,7 +386,8 @@ def test_shared_input_hash_sees_every_file(tmp_path):
 
 
 RUNTIME_MODULES = ("kernels.py", "specialised.py", "config.py", "manifest.py", "parallel.py",
-                   "integrals.py", "hcs/rates.py", "hcs/compiled.py", "transport/_common.py")
+                   "integrals.py", "pairs.py", "assembly.py", "linalg.py", "hcs/rates.py",
+                   "hcs/c_backend.py", "transport/_common.py")
 
 
 def test_runtime_edits_change_no_input_hash(tmp_path):
@@ -454,8 +456,13 @@ def test_latex_notation(fixture_tree):
 def test_long_latex_is_broken_into_lines(fixture_tree):
     _, out = fixture_tree
     tex = (out / "latex" / "mixed.tex").read_text()
-    block = tex.split(r"\begin{multline}")[1].split(r"\end{multline}")[0]
-    lines = block.strip().split("\\\\\n")
+    # the fixture's expanded polynomial is printed factored in the review's groupings
+    block = tex.split(r"\label{eq:mixed:long}")[1].split(r"\end{equation}")[0]
+    assert r"\left(1 + \alpha_{ij}\right)^{3} \left(\theta_i + \theta_j\right)^{4}" in block
+    # what stays long is broken at the signs of its sums, its long sum factors opened
+    poly = sp.expand((1 + alpha) ** 3 * (theta_i + theta_j) ** 4 * mu**2 * (2 - mu))
+    lines = equation_lines(PaperLatexPrinter(), poly / theta_j**2 * sp.pi ** ((d - 1) / 2))
+    block = "\\\\\n".join(lines)
     assert len(lines) > 2
     assert r"\Bigl[" in block and r"\Bigr]" in block and r"\left" not in block.split(r"\Bigl[")[1]
 
