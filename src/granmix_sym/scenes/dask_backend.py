@@ -44,11 +44,16 @@ def map_chunks(scene: Scene, ranges: list[tuple[int, int]], address: str | None,
                config: RuntimeConfig | None = None) -> Iterator[tuple[dict[str, Any], list]]:
     """(values, trace) of every chunk ``ranges``, evaluated as Dask tasks with ``config``
     (None: the default of each worker), in order."""
-    with client(address) as dask_client:
-        remote_scene = dask_client.scatter(scene, broadcast=True)
-        futures = [dask_client.submit(run_chunk, remote_scene, start, stop, config, pure=False)
-                   for start, stop in ranges]
-        for future in futures:
-            yield future.result()
-        if not address:
-            dask_client.cluster.close()
+    dask_client = client(address)
+    cluster = None if address else dask_client.cluster
+    try:
+        with dask_client:
+            remote_scene = dask_client.scatter(scene, broadcast=True)
+            futures = [dask_client.submit(run_chunk, remote_scene, start, stop, config,
+                                          pure=False) for start, stop in ranges]
+            for future in futures:
+                yield future.result()
+            del futures, remote_scene  # released before the workers stop: no lost-data noise
+    finally:
+        if cluster is not None:
+            cluster.close()
