@@ -326,3 +326,30 @@ def test_cli_exits_1_with_one_summary_line_and_writes_the_files(tmp_path, capsys
     assert captured.err.count("\n") == 1
     assert captured.err.startswith("granmix run: scene u: 1 of 3 sweep points did not converge")
     assert (tmp_path / "out" / "u.csv").exists() and (tmp_path / "out" / "u.json").exists()
+
+
+def test_progress_is_reported_after_every_chunk_up_to_one():
+    scene = parse(scene_text(["gamma[maxwellian]"]) + "\n[run]\nchunk_size = 4\n")
+    fractions = []
+    run(scene, progress=fractions.append)
+    assert fractions == [4 / 15, 8 / 15, 12 / 15, 1.0]
+
+
+def test_progress_bar_appears_only_for_long_runs():
+    import io
+
+    from granmix_sym.progress import ProgressBar
+
+    quiet, shown = io.StringIO(), io.StringIO()
+    short = ProgressBar("scene t", stream=quiet, delay=60.0)
+    for f in (0.5, 1.0):
+        short(f)
+    short.close()
+    assert quiet.getvalue() == ""
+    long = ProgressBar("scene t", stream=shown, delay=0.0, every=0.0)
+    for f in (0.25, 1.0):
+        long(f)
+    long.close()
+    text = shown.getvalue()
+    assert text.startswith("\rscene t [") and " 25.0% " in text and "100.0% " in text
+    assert text.endswith("\n") and text.count("\r") == 2

@@ -16,7 +16,6 @@ import json
 import math
 import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +25,7 @@ from granmix_sym.dsmc import resources
 from granmix_sym.dsmc.simulate import estimate, simulate, species_counts
 from granmix_sym.dsmc.storage import check_writable, remove_stale_temporaries
 from granmix_sym.mixture import Mixture
+from granmix_sym.progress import ProgressBar
 
 ANNOUNCE_SECONDS = 10.0  # runs estimated longer than this announce their estimate on stderr
 
@@ -102,34 +102,6 @@ def _check_counts(args, parser, mixture: Mixture) -> None:
                      f"(--particles >= {need})")
 
 
-class ProgressBar:
-    """A stderr progress bar that appears once a run has lasted more than a second."""
-
-    def __init__(self, stream=sys.stderr, delay: float = 1.0, every: float = 0.2):
-        self.stream, self.delay, self.every = stream, delay, every
-        self.start = time.perf_counter()
-        self.last = -math.inf
-        self.shown = False
-
-    def __call__(self, fraction: float) -> None:
-        now = time.perf_counter()
-        elapsed = now - self.start
-        if elapsed < self.delay or (now - self.last < self.every and fraction < 1.0):
-            return
-        self.last = now
-        filled = int(30 * fraction)
-        eta = elapsed * (1.0 - fraction) / max(fraction, 1e-9)
-        self.stream.write(f"\rdsmc [{'#' * filled}{'.' * (30 - filled)}] {100 * fraction:5.1f}% "
-                          f"{elapsed:6.1f} s, ~{eta:.0f} s left ")
-        self.stream.flush()
-        self.shown = True
-
-    def close(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
 def _summary(res) -> str:
     lines = [f"species counts {res.counts.tolist()}, {res.collisions} collisions in "
              f"{res.wall_time_s:.1f} s; stationary from "
@@ -181,7 +153,7 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         parser.error(str(exc))
     if est.seconds > ANNOUNCE_SECONDS:
         print(f"dsmc: estimated {est}", file=sys.stderr, flush=True)
-    bar = ProgressBar()
+    bar = ProgressBar("dsmc")
     try:
         res = simulate(mixture, args.particles, args.collisions_per_particle, args.replicas,
                        args.seed, checkpoint=ckpt, resume=args.resume, progress=bar,

@@ -18,6 +18,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from granmix_sym.progress import ProgressBar
 from granmix_sym.scenes.runner import SceneResult, run
 from granmix_sym.scenes.spec import FORMATS, load
 from granmix_sym.scenes.writers import check_extras, write
@@ -98,7 +99,12 @@ def _run(args: argparse.Namespace) -> int:
         raise scene.error(f"output directory {directory}: {problem}", ("output", "directory"))
     formats = tuple(args.formats) if args.formats else scene.formats
     check_extras(formats, figure=scene.figure is not None and not args.no_figure)
-    result = run(scene, dask=args.dask)
+    bar = ProgressBar(f"scene {scene.name}", delay=2.0) if not args.quiet else None
+    try:
+        result = run(scene, dask=args.dask, progress=bar)
+    finally:
+        if bar is not None:
+            bar.close()
     try:
         paths = write(result, directory, formats, figure=not args.no_figure)
     except OSError as error:

@@ -10,7 +10,7 @@ the scene's outputs converged (hcs[...] and tracer[...] nodes) and every output 
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -63,10 +63,12 @@ class SceneResult:
 
 
 def run(scene: Scene, dask: str | bool | None = None, *,
-        config: RuntimeConfig | None = None) -> SceneResult:
+        config: RuntimeConfig | None = None,
+        progress: Callable[[float], None] | None = None) -> SceneResult:
     """Run ``scene`` in this process, or on Dask (True: local cluster; str: scheduler address),
     with the runtime configuration ``config`` (None: the default; ``[run] kernels`` sets its
-    kernels)."""
+    kernels); ``progress(fraction)`` is called after every chunk (e.g. a
+    :class:`granmix_sym.progress.ProgressBar`)."""
     config = resolve(config)  # a bad $GRANMIX_THREADS is named before any work (not a node's)
     size = scene.sweep.size
     ranges = chunk_ranges(size, scene.chunk_size)
@@ -74,7 +76,7 @@ def run(scene: Scene, dask: str | bool | None = None, *,
         parts = dask_backend.map_chunks(scene, ranges, None if dask is True else dask, config)
     else:
         parts = (run_chunk(scene, start, stop, config) for start, stop in ranges)
-    data, trace = _assemble(parts, ranges, size)
+    data, trace = _assemble(parts, ranges, size, progress)
     shape = scene.sweep.shape
     converged = data.pop(CONVERGED) != 0.0  # every HCS solve converged (task.py)
     for value in data.values():
@@ -88,7 +90,8 @@ def run(scene: Scene, dask: str | bool | None = None, *,
 
 
 def _assemble(parts: Iterable[tuple[dict[str, Any], list[TraceEntry]]],
-              ranges: list[tuple[int, int]], size: int):
+              ranges: list[tuple[int, int]], size: int,
+              progress: Callable[[float], None] | None = None):
     data: dict[str, np.ndarray] = {}
     trace: dict[str, TraceEntry] = {}
     for (start, stop), (values, entries) in zip(ranges, parts, strict=True):
@@ -98,6 +101,8 @@ def _assemble(parts: Iterable[tuple[dict[str, Any], list[TraceEntry]]],
             data[key][start:stop] = value
         for entry in entries:
             trace[entry.node] = trace[entry.node].merge(entry) if entry.node in trace else entry
+        if progress is not None:
+            progress(stop / size if size else 1.0)
     return data, list(trace.values())
 
 
