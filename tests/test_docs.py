@@ -31,6 +31,8 @@ IN_CI = os.environ.get("CI", "").lower() in {"1", "true", "yes"}
 API_MODULES = ("granmix_sym.mixture", "granmix_sym.hcs", "granmix_sym.transport",
                "granmix_sym.units", "granmix_sym.dsmc", "granmix_sym.scenes", "granmix_sym.chi",
                "granmix_sym.integrals", "granmix_sym.kernels", "granmix_sym.parallel",
+               "granmix_sym.config", "granmix_sym.clib", "granmix_sym.pairs",
+               "granmix_sym.assembly", "granmix_sym.linalg", "granmix_sym.specialised",
                "granmix_sym.symbolic.store")
 
 

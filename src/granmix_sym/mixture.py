@@ -24,7 +24,7 @@ D_MAX = 64
 that leave the floating-point range for larger d (math.gamma overflows from d = 342 on)."""
 
 
-def real_array(name: str, value) -> np.ndarray:
+def _real_array(name: str, value) -> np.ndarray:
     """``value`` as a float array; ValueError naming ``name`` unless it is real numbers (no
     strings, booleans, complex numbers, None, dicts or ragged nesting)."""
     try:
@@ -39,7 +39,7 @@ def real_array(name: str, value) -> np.ndarray:
 
 
 def _positive_finite(name: str, value) -> np.ndarray:
-    arr = real_array(name, value)
+    arr = _real_array(name, value)
     if arr.ndim == 0:
         raise ValueError(f"{name} must be a sequence of one value per species, got a scalar")
     if arr.shape[-1] == 0:
@@ -125,7 +125,7 @@ class Mixture:
         d = _check_d(d)
         m = _positive_finite("masses", masses)
         sig = _positive_finite("diameters", diameters)
-        x = real_array("fractions", fractions)
+        x = _real_array("fractions", fractions)
         if x.ndim == 0:
             raise ValueError("fractions must be a sequence of one value per species")
         if not np.all(np.isfinite(x)) or np.any(x < 0.0):
@@ -140,7 +140,7 @@ class Mixture:
         total = x.sum(axis=-1)
         if np.any(np.abs(total - 1.0) > FRACTION_TOL):
             raise ValueError(f"fractions must sum to 1 within {FRACTION_TOL:g}, got sums {total}")
-        p = real_array("phi", phi)
+        p = _real_array("phi", phi)
         if not np.all(np.isfinite(p)) or np.any(p < 0.0):
             raise ValueError(f"phi must be finite and >= 0, got {p}")
         if d in PHI_MAX:
@@ -155,7 +155,7 @@ class Mixture:
             batch = np.broadcast_shapes(m.shape[:-1], sig.shape[:-1], x.shape[:-1], p.shape)
         except ValueError as exc:
             raise ValueError(f"mixture parameters have incompatible batch shapes: {exc}") from None
-        a = _check_alpha(real_array("alpha", alpha), s, batch)
+        a = _check_alpha(_real_array("alpha", alpha), s, batch)
         batch = np.broadcast_shapes(batch, a.shape[:-2])
         object.__setattr__(self, "masses", np.broadcast_to(m, batch + (s,)))
         object.__setattr__(self, "diameters", np.broadcast_to(sig, batch + (s,)))
@@ -239,7 +239,7 @@ class Mixture:
 
     def check_gamma(self, gamma) -> np.ndarray:
         """Validate temperature ratios gamma_i = T_i/T: > 0, finite, sum_i x_i gamma_i = 1."""
-        g = real_array("gamma", gamma)
+        g = _real_array("gamma", gamma)
         if g.ndim == 0 or g.shape[-1] != self.s:
             raise ValueError(f"gamma must have one value per species (last axis {self.s}), got "
                              f"shape {g.shape}")
