@@ -24,7 +24,6 @@ ROOT = Path(__file__).resolve().parents[1]
 N_BINARY = 1_000_000
 N_TERNARY = 100_000
 N_FSOLVE = 300
-COMPILED_MIN = 4096
 
 _RSS_SCRIPT = """
 import re
@@ -97,26 +96,35 @@ def _fsolve_loop(mix, count: int) -> np.ndarray:
     return out
 
 
-def _compile_seconds() -> float:
-    """Wall time of a fresh process solving 4096 binaries with the compiled backend and an
-    empty cache directory (numba compiles the Maxwellian solver), minus the same run with
-    the cache filled."""
-    script = ("import time; t = time.perf_counter(); from bench.bench_hcs import _binary; "
-              "from granmix_sym import hcs; hcs(_binary(4096), 'maxwellian', "
-              "backend='compiled'); print(time.perf_counter() - t)")
+def _first_call_seconds() -> float:
+    """Wall time of the first hcs() call (4096 Maxwellian binaries, default backend) in a
+    fresh process with an empty cache directory: nothing is compiled at run time."""
+    script = ("import time; from bench.bench_hcs import _binary; from granmix_sym import hcs; "
+              "m = _binary(4096); t = time.perf_counter(); hcs(m, 'maxwellian'); "
+              "print(time.perf_counter() - t)")
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "GRANMIX_CACHE_DIR": cache}
-        times = [float(subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=env,
-                                      capture_output=True, text=True, check=True).stdout)
-                 for _ in range(2)]
-    return times[0] - times[1]
+        return float(subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=env,
+                                    capture_output=True, text=True, check=True).stdout)
+
+
+def _one_mixture_ms() -> dict[str, float]:
+    """Best-of-30 wall time (ms) of hcs() and transport_coefficients() on one dense binary."""
+    from granmix_sym import Mixture, hcs
+    from granmix_sym.transport.coefficients import transport_coefficients
+
+    mix = Mixture([5.0, 1.0], [1.0, 1.0], [0.5, 0.5], 0.8, 0.1)
+    calls = {"hcs maxwellian (c)": lambda: hcs(mix, "maxwellian"),
+             "hcs maxwellian (numpy)": lambda: hcs(mix, "maxwellian", backend="numpy"),
+             "hcs sonine-3.24 (c)": lambda: hcs(mix, "sonine-3.24"),
+             "transport_coefficients (maxwellian HCS)": lambda: transport_coefficients(mix)}
+    return {name: _best(call, repeat=30)[0] * 1e3 for name, call in calls.items()}
 
 
 def performance_section() -> list[str]:
     from granmix_sym import hcs, parallel
 
     binary = _binary(N_BINARY)
-    hcs(_binary(COMPILED_MIN), "maxwellian", backend="compiled")  # load the machine code
     t_vec, result = _best(lambda: hcs(binary, "maxwellian"), repeat=3)
     t_np, result_np = _best(lambda: hcs(binary, "maxwellian", backend="numpy"), repeat=2)
     t_loop, ratio = _best(lambda: _fsolve_loop(binary, N_FSOLVE), repeat=2)
@@ -124,7 +132,6 @@ def performance_section() -> list[str]:
     backends = np.max(np.abs(result_np.gamma / result.gamma - 1))
     per_vec, per_loop = t_vec / N_BINARY, t_loop / N_FSOLVE
     ternary = _ternary(N_TERNARY)
-    hcs(_ternary(COMPILED_MIN), "sonine-3.24", backend="compiled")
     t_ter, ter = _best(lambda: hcs(ternary, "sonine-3.24"), repeat=2)
     t_ter_np, _ = _best(lambda: hcs(ternary, "sonine-3.24", backend="numpy"), repeat=2)
     rss = subprocess.run([sys.executable, "-c", _RSS_SCRIPT.format(n=N_BINARY)], cwd=ROOT,
@@ -134,31 +141,33 @@ def performance_section() -> list[str]:
     return [
         "## HCS solver: throughput and memory",
         "",
-        f"Wall time, best of 2-3; the compiled backend (the default for batches >= "
-        f"{COMPILED_MIN}) runs {threads} threads, the NumPy one a single thread.",
+        f"Wall time, best of 2-3; the C backend (the default, compiled at install) runs "
+        f"{threads} threads, the NumPy one a single thread.",
         "",
         "| case | backend | mixtures | time | per mixture | target |",
         "| --- | --- | ---: | ---: | ---: | --- |",
-        f"| Maxwellian binary, one call | compiled | {N_BINARY:.0e} | {t_vec:.2f} s | "
+        f"| Maxwellian binary, one call | c | {N_BINARY:.0e} | {t_vec:.2f} s | "
         f"{per_vec * 1e6:.2f} us | <= 1 us |",
         f"| Maxwellian binary, one call | numpy | {N_BINARY:.0e} | {t_np:.2f} s | "
         f"{t_np / N_BINARY * 1e6:.2f} us | |",
         f"| Maxwellian binary, scipy fsolve loop | | {N_FSOLVE} | {t_loop:.2f} s | "
         f"{per_loop * 1e6:.0f} us | |",
-        f"| Sonine Eq. 3.24 ternary (phi = 0.1) | compiled | {N_TERNARY:.0e} | {t_ter:.2f} s | "
+        f"| Sonine Eq. 3.24 ternary (phi = 0.1) | c | {N_TERNARY:.0e} | {t_ter:.2f} s | "
         f"{t_ter / N_TERNARY * 1e6:.2f} us | <= 10 us |",
         f"| Sonine Eq. 3.24 ternary (phi = 0.1) | numpy | {N_TERNARY:.0e} | "
         f"{t_ter_np:.2f} s | {t_ter_np / N_TERNARY * 1e6:.2f} us | |",
         "",
-        f"- batched (compiled) / fsolve-loop throughput: **{per_loop / per_vec:.0f}x**, numpy "
+        f"- batched (c) / fsolve-loop throughput: **{per_loop / per_vec:.0f}x**, numpy "
         f"backend {per_loop / (t_np / N_BINARY):.0f}x (target >= 300x); fsolve and the batch "
         f"agree to {agree:.1e} relative in T_1/T_2, the two backends to {backends:.1e} in gamma",
         f"- converged: binary {result.converged.mean():.1%}, ternary {ter.converged.mean():.1%}; "
         f"Newton iterations (binary) {np.bincount(result.iterations).tolist()}",
         f"- peak RSS of a fresh process solving the 1e6 binary batch: **{rss_mb:.0f} MB** "
         "(target < 1 GB)",
-        f"- first use of the compiled Maxwellian solver (empty cache): {_compile_seconds():.0f} s "
-        "of compilation, once per installation and kernel version (cached on disk)",
+        f"- first hcs() call in a fresh process with an empty cache (4096 Maxwellian "
+        f"binaries): {_first_call_seconds():.3f} s (no JIT)",
+        "- one dense binary from Python (best of 30): "
+        + ", ".join(f"{name} {ms:.2f} ms" for name, ms in _one_mixture_ms().items()),
     ]
 
 

@@ -5,8 +5,8 @@ batched call each of granmix_sym.transport.transport_coefficients (eta, eta_b, v
 and their ingredients), plus diffusion (D, D^T; dilute theory) of the same mixtures at phi = 0.
 The straightforward implementation is the same library called once per mixture (no batch
 axis), timed on a few hundred mixtures in the same run. Times are CPU time of this process
-(time.process_time, best of three; the machine is shared): summed over threads, so the compiled
-HCS backend's threads count in full, as for a single-threaded code.
+(time.process_time, best of three; the machine is shared): summed over threads, so the C HCS
+backend's threads count in full, as for a single-threaded code.
 """
 
 from __future__ import annotations
