@@ -80,7 +80,7 @@ def relative_residual(state: State, y: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.maximum(np.max(rel, axis=0), state.a2_residual)
 
 
-def _reduced(state: State) -> tuple[np.ndarray, np.ndarray]:
+def reduced(state: State) -> tuple[np.ndarray, np.ndarray]:
     """Residual F_i = zeta_i* - zeta_ref* (s-1, n) and its Jacobian in y_0..y_{s-2}
     (s-1, s-1, n); the reference species is the last (problem.py)."""
     f = state.zeta[:-1] - state.zeta[-1]
@@ -92,7 +92,7 @@ def _merit(state: State, weight: np.ndarray) -> np.ndarray:
     return np.sum(f * f, axis=0)
 
 
-def _max_abs(a: np.ndarray) -> np.ndarray:
+def max_abs(a: np.ndarray) -> np.ndarray:
     """max_i |a_i| over the species axis (0 for no species)."""
     return np.max(np.abs(a), axis=0, initial=0.0)
 
@@ -120,10 +120,10 @@ def solve(rates, y0: np.ndarray, max_iterations: int,
     previous = np.full(n, np.inf)
     damped = np.zeros(n, np.int32)
     for iteration in range(max_iterations + 1):
-        f, jac = _reduced(state)
+        f, jac = reduced(state)
         with np.errstate(invalid="ignore", over="ignore"):
             step = -matvec(inverse(jac), f) if len(f) else f
-        size, y_size = _max_abs(step), _max_abs(y)
+        size, y_size = max_abs(step), max_abs(y)
         finite = np.isfinite(size)
         tiny = size <= STEP_RTOL * y_size
         stalled = size > 0.5 * previous
@@ -192,7 +192,7 @@ def _line_search(rates, y: np.ndarray, step: np.ndarray, size: np.ndarray,
         new_state = rates(new_y)
     pending = np.arange(y.shape[1])
     trial_y, trial, sub = new_y, new_state, rates
-    for _ in range(MAX_HALVINGS):
+    for halving in range(MAX_HALVINGS):
         with np.errstate(all="ignore"):
             merit = _merit(trial, np.take(weight, pending, axis=1))
             ok = (np.isfinite(merit) & np.isfinite(np.sum(trial.a2, axis=0))
@@ -201,7 +201,8 @@ def _line_search(rates, y: np.ndarray, step: np.ndarray, size: np.ndarray,
                 bad = np.flatnonzero(~ok)
                 ok[bad] = relative_residual(trial.take(bad), np.take(trial_y, bad, axis=1),
                                             np.take(sub.problem.x, bad, axis=1)) <= RESIDUAL_TOL
-        if len(pending) < y.shape[1]:
+        if halving:
+            # trials after the first are separate arrays (the first was written in place)
             good = np.flatnonzero(ok)
             put_columns(new_y, pending[good], np.take(trial_y, good, axis=1))
             new_state.put(pending[good], trial.take(good))

@@ -22,7 +22,7 @@ from types import ModuleType
 
 import numpy as np
 
-from granmix_sym.hcs import newton
+from granmix_sym.hcs import globalise, newton
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
@@ -112,20 +112,35 @@ def _compiled() -> ModuleType:
 
 def _solve_chunk(problem: Problem, approximation: str,
                  use_compiled: bool) -> dict[str, np.ndarray]:
+    """The backend's Newton iteration on every element, then the per-element rescue
+    (globalise.py) of those it left unconverged."""
     if use_compiled:
-        return _finish(problem, _compiled().solve(problem, approximation, MAX_ITERATIONS,
-                                               WARM_START_TOL))
+        out = _compiled().solve(problem, approximation, MAX_ITERATIONS, WARM_START_TOL)
+    else:
+        out = _newton(problem, approximation)
+    fields = _finish(problem, out)
+    failed = np.flatnonzero(~fields["converged"])
+    if len(failed):
+        sub = problem.take(failed)
+        for cols, piece in globalise.rescue(sub, approximation, MAX_ITERATIONS):
+            rows = failed[cols]
+            for name, value in _finish(sub.take(cols), piece).items():
+                fields[name][..., rows] = value
+    return fields
+
+
+def _newton(problem: Problem, approximation: str) -> newton.Outcome:
+    """The NumPy backend: newton.solve, for Sonine approximations warm-started from the
+    Maxwellian iteration stopped at WARM_START_TOL."""
     maxwellian = MaxwellianRates(problem)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == "maxwellian":
-        out = newton.solve(maxwellian, y0, MAX_ITERATIONS)
-    else:
-        warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
-                            stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
-        start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
-        rates = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian)
-        out = newton.solve(rates, start, MAX_ITERATIONS)
-    return _finish(problem, out)
+        return newton.solve(maxwellian, y0, MAX_ITERATIONS)
+    warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
+                        stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
+    start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
+    rates = SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian)
+    return newton.solve(rates, start, MAX_ITERATIONS)
 
 
 def _finish(problem: Problem, out: newton.Outcome) -> dict[str, np.ndarray]:
