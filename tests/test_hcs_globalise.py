@@ -1,0 +1,236 @@
+"""Per-element globalisation of the HCS solver (issue 14, class 1: a result must not depend
+on the batch it was solved in; an element is unconverged only when no method finds a root).
+
+The NumPy backend here; tests/test_hcs_compiled.py compares the compiled one. Elements the
+backends' Newton iteration leaves unconverged are found with the rescue disabled
+(globalise.rescue patched to find nothing), and every element the rescue solves is checked
+against the 50-digit reference solver of tests/hcs_reference.py.
+"""
+
+from __future__ import annotations
+
+import hcs_domain as dom
+import hcs_reference as ref
+import numpy as np
+import pytest
+from scipy.optimize import root
+
+from granmix_sym import Mixture, hcs
+from granmix_sym.hcs import APPROXIMATIONS, globalise, newton
+from granmix_sym.hcs.linalg import inverse, matvec
+from granmix_sym.hcs.problem import build
+from granmix_sym.hcs.rates import MaxwellianRates
+from granmix_sym.integrals import collision_integrals
+
+ISSUE_14 = Mixture((1.0743624104274496, 768.5590691982899, 37.53409824740697),
+                   (1.6428028820255793, 0.0755852167953171, 0.04850702373730152),
+                   (0.290392288205052, 0.08252468860763919, 0.6270830231873088),
+                   0.9, 0.2491644829623152)
+A2_ILL_POSED = 10.0
+"""|a2| beyond which a first-Sonine solution is outside the validity of the expansion."""
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return ref.Reference()
+
+
+def _problem(mix: Mixture):
+    """The hcs.problem.Problem of a mixture (any batch shape)."""
+    n, s = int(np.prod(mix.batch_shape)), mix.s
+    return build(mix.masses.reshape(n, s), mix.diameters.reshape(n, s),
+                 mix.fractions.reshape(n, s), mix.alpha.reshape(n, s, s), mix.phi.reshape(n),
+                 mix.d)
+
+
+def _stack(mixtures: list[Mixture]) -> Mixture:
+    return Mixture([m.masses for m in mixtures], [m.diameters for m in mixtures],
+                   [m.fractions for m in mixtures], [m.alpha for m in mixtures],
+                   [m.phi for m in mixtures], mixtures[0].d)
+
+
+def _without_rescue(monkeypatch, mix: Mixture, approximation: str):
+    """The result of the backend's Newton iteration alone."""
+    with monkeypatch.context() as patch:
+        patch.setattr(globalise, "rescue", lambda *args: [])
+        return hcs(mix, approximation, backend="numpy")
+
+
+def _check_against_reference(reference, mix: Mixture, result) -> None:
+    """gamma within 1e-12 and a2 within 1e-11 (normwise) of the 50-digit solution started
+    from it, which must itself be a root (docs/hcs.md, Accuracy)."""
+    for k in range(mix.batch_shape[0]):
+        solution = reference.solve(mix.masses[k].tolist(), mix.diameters[k].tolist(),
+                                   mix.fractions[k].tolist(), mix.alpha[k].tolist(),
+                                   float(mix.phi[k]), mix.d, result.approximation,
+                                   result.gamma[k].tolist())
+        assert solution.residual < 1e-40
+        errors = ref.errors(_Row(result, k), solution)
+        assert errors["gamma"] < 1e-12 and errors["a2"] < 1e-11, (k, errors)
+
+
+class _Row:
+    def __init__(self, result, k: int) -> None:
+        self.gamma, self.a2 = result.gamma[k], result.a2[k]
+        self.gamma_minus_one = result.gamma_minus_one[k]
+
+
+# --- the issue's mixture and the batch coupling ---------------------------------------------
+
+
+def test_line_search_keeps_the_accepted_trial_of_a_lone_element():
+    """The coupling bug: when every element of a call was still pending after the first trial
+    (always for one mixture), the line search returned that rejected first trial with the
+    fraction of the accepted one, so a mixture alone took other steps than in a batch."""
+    problem = _problem(ISSUE_14)
+    rates = MaxwellianRates(problem)
+    y = np.zeros((3, 1))
+    state = rates(y)
+    f, jac = newton.reduced(state)
+    step = -matvec(inverse(jac), f)
+    size = newton.max_abs(step)
+    new_y, new_state, fraction = newton._line_search(rates, y, step, size, state)
+    assert 0.0 < fraction[0] < 1.0  # backtracked
+    t = fraction * min(1.0, newton.STEP_MAX / size[0])
+    np.testing.assert_array_equal(new_y[:-1], t * step)
+    assert (newton._merit(new_state, state.weight)
+            <= (1 - 2 * newton.ARMIJO * t) * newton._merit(state, state.weight))
+
+
+def test_issue_14_ternary_alone_and_in_batches(reference):
+    alone = hcs(ISSUE_14, "maxwellian", backend="numpy")
+    assert alone.converged and alone.reason == "converged"
+    easy = Mixture([1.0, 2.0, 3.0], [1.0, 1.0, 1.0], [0.3, 0.3, 0.4], 0.9, 0.1)
+    batch = hcs(_stack([easy, ISSUE_14, easy, ISSUE_14]), "maxwellian", backend="numpy")
+    assert batch.converged.all()
+    for k in (1, 3):
+        assert batch.gamma[k].tolist() == alone.gamma.tolist()
+        assert float(batch.zeta[k]) == float(alone.zeta)
+    _check_against_reference(reference, _stack([ISSUE_14]), _stack_result(alone))
+    # a per-mixture root finder on the independent collision integrals, from equipartition
+    gamma = _scipy_gamma(ISSUE_14, np.zeros(2))
+    np.testing.assert_allclose(alone.gamma, gamma, rtol=1e-12)
+    for approximation in ("sonine-3.21", "sonine-3.24"):
+        assert hcs(ISSUE_14, approximation, backend="numpy").converged
+
+
+def _stack_result(result):
+    """An unbatched HCSResult as a batch of one (the attributes _check_against_reference
+    reads)."""
+
+    class Stacked:
+        approximation = result.approximation
+        gamma, a2 = result.gamma[None], result.a2[None]
+        gamma_minus_one = result.gamma_minus_one[None]
+
+    return Stacked
+
+
+def _scipy_gamma(mix: Mixture, start: np.ndarray) -> np.ndarray:
+    """Maxwellian gamma from scipy.optimize.root on zeta_i^(0) = zeta_s^(0) (Eq. 3.11, with
+    the rates of integrals.collision_integrals), unknowns ln(gamma_i / gamma_s)."""
+    x = mix.fractions
+
+    def gamma_of(z):
+        g = np.exp(np.append(z, 0.0))
+        return g / np.sum(x * g)
+
+    def equations(z):
+        zeta = collision_integrals(mix, gamma_of(z)).zeta0
+        return zeta[:-1] - zeta[-1]
+
+    solution = root(equations, start, method="hybr", options={"xtol": 1e-15})
+    assert solution.success
+    return gamma_of(solution.x)
+
+
+# --- random search over the documented domain -----------------------------------------------
+
+
+def _sweep(monkeypatch, reference, approximation: str, s: int, n: int, seed: int,
+           checked: int) -> None:
+    """n random mixtures per d = 2, 3: Maxwellian and Eq. 3.24 converge everywhere; Eq. 3.21
+    fails only where no root with |a2| <= A2_ILL_POSED lies near the Maxwellian and Eq. 3.24
+    solutions; ``checked`` of the rescued elements (per d) match the 50-digit reference."""
+    for d in (2, 3):
+        mix = dom.random_mixtures(n, s, d, seed)
+        result = hcs(mix, approximation, backend="numpy")
+        primary = _without_rescue(monkeypatch, mix, approximation)
+        assert not np.any(primary.converged & ~result.converged)
+        rescued = np.flatnonzero(result.converged & ~primary.converged)
+        sample = _subset(mix, rescued[:checked])
+        if len(sample.batch_shape) and sample.batch_shape[0]:
+            _check_against_reference(reference, sample,
+                                     hcs(sample, approximation, backend="numpy"))
+        if approximation != "sonine-3.21":
+            assert result.converged.all()
+            continue
+        failed = np.flatnonzero(~result.converged)
+        assert len(failed) <= 0.03 * n
+        for k in failed[::max(1, len(failed) // 5)]:
+            _assert_no_valid_root_nearby(dom.element(mix, k))
+
+
+def _subset(mix: Mixture, rows: np.ndarray) -> Mixture:
+    return Mixture(mix.masses[rows], mix.diameters[rows], mix.fractions[rows], mix.alpha[rows],
+                   mix.phi[rows], mix.d)
+
+
+def _assert_no_valid_root_nearby(mix: Mixture) -> None:
+    """scipy's hybrid Powell method from the Maxwellian and the Eq. 3.24 solutions finds no
+    root of Eq. 3.21 with |a2| <= A2_ILL_POSED (the solver's own rates)."""
+    problem = _problem(mix)
+    rates = globalise.make_rates(problem, "sonine-3.21")
+
+    def equations(z):
+        state = rates(np.append(z, 0.0)[:, None])
+        f, _ = newton.reduced(state)
+        return (f / state.weight[:-1]).ravel()
+
+    for start in ("maxwellian", "sonine-3.24"):
+        log_gamma = hcs(mix, start, backend="numpy").log_gamma[problem.perm[:, 0]]
+        with np.errstate(all="ignore"):
+            z = root(equations, (log_gamma - log_gamma[-1])[:-1], method="hybr",
+                     options={"xtol": 1e-15}).x
+            y = np.append(z, 0.0)[:, None]
+            state = rates(y)
+            residual = newton.relative_residual(state, y, problem.x)[0]
+        assert not residual <= 1e-10 or np.max(np.abs(state.a2)) > A2_ILL_POSED
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+@pytest.mark.parametrize("s", [2, 3, 4])
+def test_random_domain_sweep(monkeypatch, reference, approximation, s):
+    _sweep(monkeypatch, reference, approximation, s, n=600, seed=1, checked=2)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+@pytest.mark.parametrize("s", [2, 3, 4])
+def test_random_domain_sweep_large(monkeypatch, reference, approximation, s):
+    _sweep(monkeypatch, reference, approximation, s, n=10000, seed=2, checked=6)
+
+
+# --- property: a batch is its elements ------------------------------------------------------
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+def test_batch_equals_its_elements_bit_for_bit(monkeypatch, approximation):
+    """Random batches (random s, d, size, order and repetitions, with elements the Newton
+    iteration alone leaves unconverged) give each element exactly what it gives alone."""
+    rng = np.random.default_rng(14)
+    for trial in range(3):
+        s, d = int(rng.integers(2, 5)), int(rng.choice([2, 3]))
+        pool = dom.random_mixtures(300, s, d, seed=100 + trial)
+        hard = np.flatnonzero(~_without_rescue(monkeypatch, pool, approximation).converged)
+        rows = np.concatenate([rng.integers(0, 300, int(rng.integers(5, 25))), hard[:5]])
+        rows = rng.permutation(np.concatenate([rows, rows[:3]]))
+        mix = _subset(pool, rows)
+        batch = hcs(mix, approximation, backend="numpy")
+        for k in range(len(rows)):
+            one = hcs(dom.element(mix, k), approximation, backend="numpy")
+            assert bool(one.converged) == bool(batch.converged[k])
+            assert int(one.status) == int(batch.status[k])
+            for name in ("gamma", "a2", "zeta", "residual"):
+                assert np.array_equal(getattr(one, name), getattr(batch, name)[k],
+                                      equal_nan=True), (trial, k, name)
