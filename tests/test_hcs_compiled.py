@@ -11,11 +11,13 @@ from __future__ import annotations
 import importlib
 
 import granmix_sym.generated as generated
+import hcs_domain as dom
 import hcs_reference as ref
 import numpy as np
 import pytest
 
 from granmix_sym import Mixture, hcs
+from granmix_sym.hcs import globalise
 from granmix_sym.hcs.solve import APPROXIMATIONS
 
 pytest.importorskip("numba")
@@ -174,3 +176,29 @@ def test_compiled_batch_equals_element_by_element_bit_for_bit(approximation):
         assert single.gamma.tolist() == batch.gamma[k].tolist()
         assert single.a2.tolist() == batch.a2[k].tolist()
         assert float(single.zeta) == float(batch.zeta[k])
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+def test_domain_batches_same_flags_and_results_on_both_backends(monkeypatch, approximation):
+    """Issue 14: random mixtures of the documented stress domain (tests/hcs_domain.py), where
+    the Newton iteration of either backend alone leaves ~1% unconverged: with the rescue of
+    globalise.py both backends flag the same elements and agree to 1e-13; the compiled batch
+    gives every element (rescued, unconverged and a sample of the others) bit for bit what
+    it gives alone."""
+    for s, d in ((2, 2), (3, 3), (4, 3)):
+        mix = dom.random_mixtures(1500, s, d, seed=21)
+        a, b = _both(mix, approximation)
+        np.testing.assert_array_equal(a.converged, b.converged)
+        _assert_agree(a, b)
+        with monkeypatch.context() as patch:
+            patch.setattr(globalise, "rescue", lambda *args: [])
+            primary = hcs(mix, approximation, backend="compiled")
+        rescued = np.flatnonzero(b.converged & ~primary.converged)
+        assert len(rescued) or approximation == "sonine-3.24" or s == 2
+        rows = np.concatenate([rescued[:6], np.flatnonzero(~b.converged)[:3],
+                               np.arange(0, 1500, 97)])
+        for k in rows:
+            single = hcs(dom.element(mix, k), approximation, backend="compiled")
+            assert int(single.status) == int(b.status[k])
+            assert np.array_equal(single.gamma, b.gamma[k], equal_nan=True)
+            assert np.array_equal(single.a2, b.a2[k], equal_nan=True)
