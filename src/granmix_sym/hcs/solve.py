@@ -9,7 +9,10 @@ solved self-consistently (warm-started from the Maxwellian solution).
 Backends: "numpy" (newton.py, vectorised over the batch) and "compiled" (compiled.py, the same
 iteration per mixture in machine code, needs numba); "auto" takes the compiled one for batches
 of at least COMPILED_MIN_BATCH mixtures when numba is installed. Both converge to the same
-tolerance and agree to rounding (tests/test_hcs_compiled.py).
+tolerance and agree to rounding (tests/test_hcs_compiled.py). The elements a backend leaves
+unconverged are retried per element by globalise.rescue (affine-covariant Newton, continuation
+in the inelasticity, restarts), the same for every backend: an element is flagged only when no
+method finds a root.
 """
 
 from __future__ import annotations
