@@ -234,3 +234,18 @@ def test_batch_equals_its_elements_bit_for_bit(monkeypatch, approximation):
             for name in ("gamma", "a2", "zeta", "residual"):
                 assert np.array_equal(getattr(one, name), getattr(batch, name)[k],
                                       equal_nan=True), (trial, k, name)
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+def test_continuation_starts_from_an_exact_elastic_solution(approximation):
+    """At t = 0 (every alpha_ij = 1) equipartition is exact: zeta_i* = 0 and a2 = 0 at y = 0
+    for any masses, sizes and density; at t = 1 the scaled problem is the original one."""
+    mix = dom.random_mixtures(50, 3, 3, seed=3)
+    problem = _problem(mix)
+    elastic = globalise.inelasticity_scaled(problem, np.zeros(problem.n))
+    state = globalise.make_rates(elastic, approximation)(np.zeros((3, problem.n)))
+    assert np.all(state.zeta == 0.0) and np.all(state.a2 == 0.0)
+    full = globalise.inelasticity_scaled(problem, np.ones(problem.n))
+    np.testing.assert_array_equal(full.q, problem.q)
+    np.testing.assert_array_equal(full.e, problem.e)
+    np.testing.assert_allclose(full.alpha_self, problem.alpha_self, rtol=0, atol=2e-16)
