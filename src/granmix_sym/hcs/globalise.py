@@ -229,7 +229,8 @@ def rescue(problem: Problem, approximation: str, max_iterations: int) -> Pieces:
              else maxwellian_solution(problem, max_iterations))
     attempt(lambda sub, cols: affine_newton(rates.take(cols), start[:, cols]))
     attempt(lambda sub, cols: continuation(sub, approximation))
-    for k in range(3):
+    # y = 0 is already stage 1's start for "maxwellian"
+    for k in range(1 if approximation == "maxwellian" else 0, 3):
         attempt(lambda sub, cols, k=k: affine_newton(rates.take(cols), restarts(sub)[k]))
     return pieces
 
