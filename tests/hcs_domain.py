@@ -15,6 +15,11 @@ from granmix_sym import Mixture
 from granmix_sym.integrals import collision_integrals
 
 PHI_MAX = {2: 0.6, 3: 0.45}
+ISSUE_14 = Mixture((1.0743624104274496, 768.5590691982899, 37.53409824740697),
+                   (1.6428028820255793, 0.0755852167953171, 0.04850702373730152),
+                   (0.290392288205052, 0.08252468860763919, 0.6270830231873088),
+                   0.9, 0.2491644829623152)
+"""Issue 14's ternary (Maxwellian): no progress in a batch and with the compiled backend."""
 
 
 def random_mixtures(n: int, s: int, d: int, seed: int) -> Mixture:

@@ -202,3 +202,21 @@ def test_domain_batches_same_flags_and_results_on_both_backends(monkeypatch, app
             assert int(single.status) == int(b.status[k])
             assert np.array_equal(single.gamma, b.gamma[k], equal_nan=True)
             assert np.array_equal(single.a2, b.a2[k], equal_nan=True)
+
+
+def test_issue_14_ternary_in_an_auto_batch():
+    """The issue's mixture made no progress with the compiled backend (alone, or in a batch
+    of >= 4096 under "auto"); now it converges there to the NumPy backend's solution."""
+    numpy_result = hcs(dom.ISSUE_14, "maxwellian", backend="numpy")
+    alone = hcs(dom.ISSUE_14, "maxwellian", backend="compiled")
+    assert alone.converged
+    np.testing.assert_allclose(alone.gamma, numpy_result.gamma, rtol=GAMMA_RTOL, atol=0)
+    pool = _random(4095, 3, 3, seed=14)
+    mix = Mixture(np.concatenate([pool.masses, dom.ISSUE_14.masses[None]]),
+                  np.concatenate([pool.diameters, dom.ISSUE_14.diameters[None]]),
+                  np.concatenate([pool.fractions, dom.ISSUE_14.fractions[None]]),
+                  np.concatenate([pool.alpha, dom.ISSUE_14.alpha[None]]),
+                  np.append(pool.phi, dom.ISSUE_14.phi), 3)
+    batch = hcs(mix, "maxwellian")
+    assert batch.converged.all()
+    assert batch.gamma[-1].tolist() == alone.gamma.tolist()

@@ -22,10 +22,7 @@ from granmix_sym.hcs.problem import build
 from granmix_sym.hcs.rates import MaxwellianRates
 from granmix_sym.integrals import collision_integrals
 
-ISSUE_14 = Mixture((1.0743624104274496, 768.5590691982899, 37.53409824740697),
-                   (1.6428028820255793, 0.0755852167953171, 0.04850702373730152),
-                   (0.290392288205052, 0.08252468860763919, 0.6270830231873088),
-                   0.9, 0.2491644829623152)
+ISSUE_14 = dom.ISSUE_14
 A2_ILL_POSED = 10.0
 """|a2| beyond which a first-Sonine solution is outside the validity of the expansion."""
 
