@@ -148,13 +148,19 @@ def _sweep(monkeypatch, reference, approximation: str, s: int, n: int, seed: int
            checked: int) -> None:
     """n random mixtures per d = 2, 3: Maxwellian and Eq. 3.24 converge everywhere; Eq. 3.21
     fails only where no root with |a2| <= A2_ILL_POSED lies near the Maxwellian and Eq. 3.24
-    solutions; ``checked`` of the rescued elements (per d) match the 50-digit reference."""
+    solutions; every rescued element passes the independent residual check, ``checked`` of
+    them (per d) match the 50-digit reference."""
     for d in (2, 3):
         mix = dom.random_mixtures(n, s, d, seed)
         result = hcs(mix, approximation, backend="numpy")
         primary = _without_rescue(monkeypatch, mix, approximation)
         assert not np.any(primary.converged & ~result.converged)
         rescued = np.flatnonzero(result.converged & ~primary.converged)
+        if len(rescued):
+            # every rescued element: as accurate in the independent collision integrals as
+            # those the Newton iteration converged on by itself
+            independent = dom.independent_residual(mix, result)
+            assert np.max(independent[rescued]) <= np.max(independent[primary.converged])
         sample = _subset(mix, rescued[:checked])
         if len(sample.batch_shape) and sample.batch_shape[0]:
             _check_against_reference(reference, sample,
