@@ -17,12 +17,14 @@ from scipy.optimize import root
 
 from granmix_sym import Mixture, hcs
 from granmix_sym.hcs import APPROXIMATIONS, globalise, newton
-from granmix_sym.hcs.linalg import inverse, matvec
 from granmix_sym.hcs.problem import build
 from granmix_sym.hcs.rates import MaxwellianRates
 from granmix_sym.integrals import collision_integrals
+from granmix_sym.linalg import inverse, matvec
 
 ISSUE_14 = dom.ISSUE_14
+GAMMA_TOL, A2_TOL = 2e-13, 3e-12
+"""The accuracy docs/hcs.md claims on the stress grid (as tests/test_hcs_stress.py)."""
 A2_ILL_POSED = 10.0
 """|a2| beyond which a first-Sonine solution is outside the validity of the expansion."""
 
@@ -54,8 +56,8 @@ def _without_rescue(monkeypatch, mix: Mixture, approximation: str):
 
 
 def _check_against_reference(reference, mix: Mixture, result) -> None:
-    """gamma within 1e-12 and a2 within 1e-11 (normwise) of the 50-digit solution started
-    from it, which must itself be a root (docs/hcs.md, Accuracy)."""
+    """gamma within GAMMA_TOL and a2 within A2_TOL (normwise) of the 50-digit solution
+    started from it, which must itself be a root (docs/hcs.md, Accuracy)."""
     for k in range(mix.batch_shape[0]):
         solution = reference.solve(mix.masses[k].tolist(), mix.diameters[k].tolist(),
                                    mix.fractions[k].tolist(), mix.alpha[k].tolist(),
@@ -63,7 +65,7 @@ def _check_against_reference(reference, mix: Mixture, result) -> None:
                                    result.gamma[k].tolist())
         assert solution.residual < 1e-40
         errors = ref.errors(_Row(result, k), solution)
-        assert errors["gamma"] < 1e-12 and errors["a2"] < 1e-11, (k, errors)
+        assert errors["gamma"] < GAMMA_TOL and errors["a2"] < A2_TOL, (k, errors)
 
 
 class _Row:
@@ -136,7 +138,7 @@ def _scipy_gamma(mix: Mixture, start: np.ndarray) -> np.ndarray:
         zeta = collision_integrals(mix, gamma_of(z)).zeta0
         return zeta[:-1] - zeta[-1]
 
-    solution = root(equations, start, method="hybr", options={"xtol": 1e-15})
+    solution = root(equations, start, method="hybr", options={"xtol": 1e-13})
     assert solution.success
     return gamma_of(solution.x)
 

@@ -40,6 +40,10 @@ CASES = {
         '"gamma[maxwellian]"', '"gamma", "D"'), 2, "outputs[2]", "dilute mixtures only"),
     "fractions": (edit("fractions = [0.5, 0.5]", "fractions = [0.5, 0.6]"), 8,
                   "mixture.fractions", "sum to 1"),
+    "alpha per mixture": (edit("alpha = 0.9", "alpha = [0.9, 0.8]"), 9, "mixture.alpha",
+                          "alpha must have one value per pair"),
+    "masses of a batch": (edit("masses = [5.0, 1.0]", "masses = [[5.0, 1.0], [4.0, 1.0]]"), 6,
+                          "mixture.masses", "[mixture] is one mixture"),
     "mixture type": (edit("masses = [5.0, 1.0]", 'masses = "heavy"'), 6, "mixture.masses",
                      "must be list"),
     "range num": (edit("num = 5", "num = 0"), 14, "sweep[1].range", "num must be an integer"),
@@ -59,6 +63,10 @@ CASES = {
                "unknown format"),
     "kernels": (GOOD + '[run]\nkernels = "fast"\n', 16, "run.kernels", "must be one of"),
     "figure axis": (GOOD + '[figure]\nx = "beta"\n', 16, "figure.x", "axis name"),
+    "dsmc points axis": (GOOD + '[dsmc]\npoints = { beta = [0.5] }\n', 16,
+                         "dsmc.points.beta", "unknown axis 'beta'"),
+    "dsmc points values": (GOOD + '[dsmc]\npoints = { alpha = [] }\n', 16,
+                           "dsmc.points.alpha", "non-empty list"),
 }
 
 

@@ -35,9 +35,10 @@ from collections.abc import Callable
 import numpy as np
 
 from granmix_sym.hcs import newton
-from granmix_sym.hcs.linalg import inverse, matvec
+from granmix_sym.hcs.approximation import MAXWELLIAN
 from granmix_sym.hcs.problem import Problem
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
+from granmix_sym.linalg import inverse, matvec
 
 LAMBDA_MIN = 1e-8
 """Smallest damping factor of the affine-covariant Newton iteration before it gives up."""
@@ -61,9 +62,9 @@ Pieces = list[tuple[np.ndarray, newton.Outcome]]
 def make_rates(problem: Problem, approximation: str):
     """The rates object of ``approximation`` for ``problem`` (rates.py)."""
     maxwellian = MaxwellianRates(problem)
-    if approximation == "maxwellian":
+    if approximation == MAXWELLIAN:
         return maxwellian
-    return SonineRates(problem, approximation.removeprefix("sonine-"), maxwellian)
+    return SonineRates(problem, approximation, maxwellian)
 
 
 def _norm(v: np.ndarray) -> np.ndarray:
@@ -225,12 +226,12 @@ def rescue(problem: Problem, approximation: str, max_iterations: int) -> Pieces:
                 keep[cols[hit]] = False
                 left = left[keep]
 
-    start = (np.zeros((problem.s, problem.n)) if approximation == "maxwellian"
+    start = (np.zeros((problem.s, problem.n)) if approximation == MAXWELLIAN
              else maxwellian_solution(problem, max_iterations))
     attempt(lambda sub, cols: affine_newton(rates.take(cols), start[:, cols]))
     attempt(lambda sub, cols: continuation(sub, approximation))
     # y = 0 is already stage 1's start for "maxwellian"
-    for k in range(1 if approximation == "maxwellian" else 0, 3):
+    for k in range(1 if approximation == MAXWELLIAN else 0, 3):
         attempt(lambda sub, cols, k=k: affine_newton(rates.take(cols), restarts(sub)[k]))
     return pieces
 
@@ -243,7 +244,7 @@ def maxwellian_solution(problem: Problem, max_iterations: int) -> np.ndarray:
     y = np.where(solved, out.y, 0.0)
     rest = np.flatnonzero(~solved)
     if len(rest):
-        for cols, piece in rescue(problem.take(rest), "maxwellian", max_iterations):
+        for cols, piece in rescue(problem.take(rest), MAXWELLIAN, max_iterations):
             y[:, rest[cols]] = piece.y
     return y
 
