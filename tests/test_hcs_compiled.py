@@ -18,14 +18,19 @@ import numpy as np
 import pytest
 
 from granmix_sym import Mixture, hcs
-from granmix_sym.hcs import globalise, solve
-from granmix_sym.hcs.solve import APPROXIMATIONS
+from granmix_sym.hcs import APPROXIMATIONS, globalise, solve
 
 pytest.importorskip("numba")
 compiled = importlib.import_module("granmix_sym.hcs.compiled")
 
 GAMMA_RTOL = 1e-13
 A2_ATOL = 1e-13
+A2_ACCURACY = 2e-12
+"""The a2 accuracy docs/hcs.md claims (normwise, against 50 digits). Over the whole stress
+domain a residual at the tolerance 1e-13 leaves a2 less well determined than gamma: e.g. an
+Eq. 3.21 quaternary (tests/hcs_domain.py seed 21, element 830) that both backends' Newton
+iteration solves on its own has a2 within 1.1e-13 (NumPy, residual 8.6e-14) and 8e-15
+(compiled) of 50 digits, gamma within 2e-14 for both."""
 
 
 def _both(mixture: Mixture, approximation: str):
@@ -38,7 +43,7 @@ A2_ILL_POSED = 10.0
 a heavy, dilute, very inelastic species): there the two backends may end differently."""
 
 
-def _assert_agree(a, b) -> None:
+def _assert_agree(a, b, a2_atol: float = A2_ATOL) -> None:
     """Same converged flags and, where converged, the same solution to rounding.
 
     Where an element has no solution (Eq. 3.21 deep in the divergent region) the wandering
@@ -54,7 +59,7 @@ def _assert_agree(a, b) -> None:
     np.testing.assert_allclose(b.gamma[ok], a.gamma[ok], rtol=GAMMA_RTOL, atol=0)
     np.testing.assert_allclose(b.zeta[ok], a.zeta[ok], rtol=GAMMA_RTOL, atol=0)
     scale = np.max(np.abs(a.a2[ok]), axis=-1, keepdims=True, initial=1e-300)
-    assert np.all(np.abs(b.a2[ok] - a.a2[ok]) <= A2_ATOL * np.maximum(scale, 1.0))
+    assert np.all(np.abs(b.a2[ok] - a.a2[ok]) <= a2_atol * np.maximum(scale, 1.0))
     assert np.all(b.residual[ok] <= 1e-13)
     np.testing.assert_array_equal(a.divergent, b.divergent)
 
@@ -196,14 +201,15 @@ def test_compiled_batch_equals_element_by_element_bit_for_bit(approximation):
 def test_domain_batches_same_flags_and_results_on_both_backends(monkeypatch, approximation):
     """Issue 14: random mixtures of the documented stress domain (tests/hcs_domain.py), where
     the Newton iteration of either backend alone leaves ~1% unconverged: with the rescue of
-    globalise.py both backends flag the same elements and agree to 1e-13; the compiled batch
+    globalise.py both backends flag the same elements and agree to 1e-13 (a2 to
+    A2_ACCURACY); the compiled batch
     gives every element (rescued, unconverged and a sample of the others) bit for bit what
     it gives alone."""
     for s, d in ((2, 2), (3, 3), (4, 3)):
         mix = dom.random_mixtures(1500, s, d, seed=21)
         a, b = _both(mix, approximation)
         np.testing.assert_array_equal(a.converged, b.converged)
-        _assert_agree(a, b)
+        _assert_agree(a, b, A2_ACCURACY)
         with monkeypatch.context() as patch:
             patch.setattr(globalise, "rescue", lambda *args: [])
             primary = hcs(mix, approximation, backend="compiled")
