@@ -4,11 +4,12 @@ VENV    := .venv
 VPY     := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 
-.PHONY: all demo test check generate bench figures latex lint clean-venv
+.PHONY: all demo test check generate bench figures latex docs lint clean-venv
 
 all: generate
 
-$(STAMP): pyproject.toml
+# the C library (setup.py) is compiled by the install: rebuilt when its sources change
+$(STAMP): pyproject.toml setup.py $(wildcard src/granmix_sym/csrc/*.c src/granmix_sym/include/*.h generated/c/*.h)
 	test -x $(VPY) || $(PY) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip
 	$(VPY) -m pip install -q -e '.[dev]'
@@ -34,8 +35,26 @@ bench: $(STAMP)
 figures: $(STAMP)
 	$(VPY) -m granmix_sym.figures
 
+# Debian's TeX packages when pdflatex is absent (a fresh machine; root, as on CI)
+TEX_PACKAGES := texlive-latex-base
 latex: generate
+	command -v pdflatex >/dev/null || { apt-get update -q && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $(TEX_PACKAGES); }
 	$(VPY) -m granmix_sym.codegen --latex-pdf
+
+# the documentation site (docs/_build/html), offline: MathJax from the npm registry is
+# served by the site itself; warnings are errors; tutorials are executed
+DOCS_STAMP := $(VENV)/.docs-installed
+MATHJAX    := build/docs-static/mathjax/tex-chtml.js
+$(DOCS_STAMP): $(STAMP)
+	$(VPY) -m pip install -q -e '.[dev,docs]'
+	touch $(DOCS_STAMP)
+$(MATHJAX):
+	npm install --silent --no-audit --no-fund --prefix build/docs-npm mathjax@3
+	rm -rf build/docs-static && mkdir -p build/docs-static
+	cp -r build/docs-npm/node_modules/mathjax/es5 build/docs-static/mathjax
+docs: $(DOCS_STAMP) $(MATHJAX) figures
+	$(VPY) -m sphinx -W --keep-going -q -b html -j 1 docs docs/_build/html
 
 lint: $(STAMP)
 	$(VPY) -m ruff check src derivations tests bench

@@ -19,11 +19,15 @@ import sympy as sp
 from kernel_checks import compare_kernel_to_mpmath, load_module, random_points
 
 from granmix_sym.codegen import render
-from granmix_sym.codegen.__main__ import build_pdf, generate, load_derivation
-from granmix_sym.codegen.manifest import read_manifest, shared_input_hash
+from granmix_sym.codegen.derivations import load_derivation
+from granmix_sym.codegen.generation import generate
+from granmix_sym.codegen.input_hash import PACKAGE_DIR, input_hashes, shared_input_hash
+from granmix_sym.codegen.latex_pdf import build_pdf
+from granmix_sym.codegen.latex_printer import PaperLatexPrinter, equation_lines
 from granmix_sym.codegen.numpy_printer import ArrayPrinter, ScalarPrinter
+from granmix_sym.manifest import read_manifest
 from granmix_sym.symbolic.store import Derivation, Output
-from granmix_sym.symbolic.symbols import d, theta_i
+from granmix_sym.symbolic.symbols import alpha, d, mu, theta_i, theta_j
 
 _HEAD = """\
 import sympy as sp
@@ -381,6 +385,47 @@ def test_shared_input_hash_sees_every_file(tmp_path):
     assert shared_input_hash({"codegen": tree}, []) != before
 
 
+RUNTIME_MODULES = ("kernels.py", "specialised.py", "config.py", "manifest.py", "parallel.py",
+                   "integrals.py", "pairs.py", "assembly.py", "linalg.py", "hcs/rates.py",
+                   "hcs/c_backend.py", "transport/_common.py")
+
+
+def test_runtime_edits_change_no_input_hash(tmp_path):
+    """The input hashes of the committed kernels cover the generator only: editing runtime
+    modules changes none of them, editing the generator's template changes all of them."""
+    root = Path(__file__).resolve().parents[1]
+    derivations, generated = root / "derivations", root / "generated"
+    manifest = read_manifest(generated)
+    package = tmp_path / "granmix_sym"
+    shutil.copytree(PACKAGE_DIR, package, ignore=shutil.ignore_patterns("__pycache__"))
+    before = input_hashes(derivations, manifest.specialise, package)
+    assert before == {e.source: e.input_hash for e in manifest.kernels.values()}
+    for rel in RUNTIME_MODULES:
+        with open(package / rel, "a") as f:
+            f.write("# a runtime-only edit\n")
+    assert input_hashes(derivations, manifest.specialise, package) == before
+    template = package / "codegen" / "templates" / "numpy_module.py.j2"
+    template.write_text(template.read_text() + "\n")
+    after = input_hashes(derivations, manifest.specialise, package)
+    assert after.keys() == before.keys() and all(after[k] != before[k] for k in before)
+
+
+def test_runtime_imports_no_generator_module():
+    """The runtime (hcs, transport, scenes, kernels) never imports codegen/ or symbolic/."""
+    code = textwrap.dedent("""
+        import sys
+        import granmix_sym, granmix_sym.kernels, granmix_sym.scenes, granmix_sym.specialised
+        from granmix_sym import Mixture, hcs, shear_viscosity
+        mix = Mixture(masses=[2, 1], diameters=[1, 1], fractions=[0.5, 0.5], alpha=0.8, phi=0.1)
+        shear_viscosity(mix, approximation="sonine-3.24")
+        generator = ("granmix_sym.codegen", "granmix_sym.symbolic")
+        bad = [m for m in sys.modules if m.startswith(generator)]
+        assert not bad and "sympy" not in sys.modules, bad
+    """)
+    run = run_python(code)
+    assert run.returncode == 0, run.stderr
+
+
 # ------------------------------------------------------------------------------- LaTeX
 
 
@@ -411,8 +456,13 @@ def test_latex_notation(fixture_tree):
 def test_long_latex_is_broken_into_lines(fixture_tree):
     _, out = fixture_tree
     tex = (out / "latex" / "mixed.tex").read_text()
-    block = tex.split(r"\begin{multline}")[1].split(r"\end{multline}")[0]
-    lines = block.strip().split("\\\\\n")
+    # the fixture's expanded polynomial is printed factored in the review's groupings
+    block = tex.split(r"\label{eq:mixed:long}")[1].split(r"\end{equation}")[0]
+    assert r"\left(1 + \alpha_{ij}\right)^{3} \left(\theta_i + \theta_j\right)^{4}" in block
+    # what stays long is broken at the signs of its sums, its long sum factors opened
+    poly = sp.expand((1 + alpha) ** 3 * (theta_i + theta_j) ** 4 * mu**2 * (2 - mu))
+    lines = equation_lines(PaperLatexPrinter(), poly / theta_j**2 * sp.pi ** ((d - 1) / 2))
+    block = "\\\\\n".join(lines)
     assert len(lines) > 2
     assert r"\Bigl[" in block and r"\Bigr]" in block and r"\left" not in block.split(r"\Bigl[")[1]
 
@@ -476,7 +526,7 @@ def test_cached_run_regenerates_nothing_and_skips_sympy(fresh_tree):
     before = tree_bytes(out)
     code = textwrap.dedent(f"""
         import sys
-        from granmix_sym.codegen.__main__ import generate
+        from granmix_sym.codegen.generation import generate
         report = generate({str(derivations)!r}, {str(out)!r})
         assert report.generated == () and report.removed == (), report
         assert [k.status for k in report.kernels] == ["cached"] * 3, report

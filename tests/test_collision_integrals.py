@@ -129,25 +129,25 @@ def test_bad_gamma_is_rejected():
 
 def test_top_level_import_is_free_of_sympy_and_numba():
     """``from granmix_sym import collision_integrals`` (the foundation issue's name) loads
-    neither SymPy, numba nor SciPy (nor the compiled HCS backend): the runtime import stays
-    at NumPy's cost."""
+    neither SymPy, numba nor SciPy: the runtime import stays at NumPy's cost."""
     code = ("import json, sys; from granmix_sym import collision_integrals; "
             "import granmix_sym, granmix_sym.integrals as m; "
             "print(json.dumps([collision_integrals is m.collision_integrals, "
             "'collision_integrals' in granmix_sym.__all__, "
-            "sorted(n for n in sys.modules if n.split('.')[0] in ('sympy', 'numba', 'scipy') "
-            "or n == 'granmix_sym.hcs.compiled')]))")
+            "sorted(n for n in sys.modules if n.split('.')[0] in ('sympy', 'numba', 'scipy'))]))")
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
     assert json.loads(out.stdout) == [True, True, []]
 
 
 def test_chunked_evaluation_is_bit_for_bit():
-    from granmix_sym.kernels import evaluate
+    from granmix_sym import RuntimeConfig
+    from granmix_sym.kernels import call, evaluate
 
     rng = np.random.default_rng(3)
     args = [rng.uniform(0.2, 5, (3, 7001)), rng.uniform(0.2, 5, 7001),
             rng.uniform(0.1, 0.9, (3, 1)), 0.8]
-    whole = Lambda.evaluate(*args, 3)
-    parts = evaluate(Lambda, *args, 3, chunk=1000)
-    for name in Lambda.OUTPUTS:
-        np.testing.assert_array_equal(parts[name], whole[name])
+    for config in (None, RuntimeConfig(kernels="generic")):
+        whole = call(Lambda, *args, 3, config=config)
+        parts = evaluate(Lambda, *args, 3, chunk=1000, config=config)
+        for name in Lambda.OUTPUTS:
+            np.testing.assert_array_equal(parts[name], whole[name])

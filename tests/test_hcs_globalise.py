@@ -1,7 +1,7 @@
 """Per-element globalisation of the HCS solver (issue 14, class 1: a result must not depend
 on the batch it was solved in; an element is unconverged only when no method finds a root).
 
-The NumPy backend here; tests/test_hcs_compiled.py compares the compiled one. Elements the
+The NumPy backend here; tests/test_hcs_c.py compares the C one. Elements the
 backends' Newton iteration leaves unconverged are found with the rescue disabled
 (globalise.rescue patched to find nothing), and every element the rescue solves is checked
 against the 50-digit reference solver of tests/hcs_reference.py.

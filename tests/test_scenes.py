@@ -182,22 +182,18 @@ def test_dilute_scene_uses_exact_dilute_values_without_transfer_terms():
 @pytest.fixture()
 def kernel_calls(monkeypatch):
     """Names of the generated kernels evaluated while the test runs."""
-    from granmix_sym.codegen.dispatch import kernel_modules
+    from granmix_sym.specialised import kernel_modules
 
     calls: set[str] = set()
     for name, module in kernel_modules().items():
-        for attr in ("evaluate", "evaluate_generic"):
-            original = getattr(module, attr)
+        for target in (module, *module.SPECIALISED.values()):
+            original = target.evaluate
 
             def spy(*args, _original=original, _name=name):
                 calls.add(_name)
                 return _original(*args)
 
-            monkeypatch.setattr(module, attr, spy)
-        table = dict(module.SPECIALISED)
-        for d, kernel in table.items():
-            monkeypatch.setitem(module.SPECIALISED, d,
-                                lambda *a, _k=kernel, _n=name: (calls.add(_n), _k(*a))[1])
+            monkeypatch.setattr(target, "evaluate", spy)
     return calls
 
 
@@ -266,3 +262,94 @@ def test_dask_path_equals_in_process_path():
     assert distributed.trace[0].chunks == 4
     for key in local.data:
         np.testing.assert_array_equal(local.data[key], distributed.data[key])
+
+
+UNCONVERGED = """
+name = "u"
+outputs = ["gamma[maxwellian]", "eta[maxwellian]", "varpi[maxwellian]", "tracer_D[maxwellian]"]
+mixture = { masses = [2.0, 1.0], diameters = [1.0, 1.0], fractions = [0.5, 0.5], alpha = 0.8 }
+sweep = [{ name = "m", parameter = "masses[1]", values = [2.0, 1e300, 5.0] }]
+"""
+
+
+def test_every_format_flags_the_points_that_did_not_converge(tmp_path):
+    result = run(parse(UNCONVERGED))
+    np.testing.assert_array_equal(result.converged, [True, False, True])
+    assert "1 of 3 sweep points did not converge" in result.summary()
+    assert run(parse(scene_text(["gamma[maxwellian]"]))).summary() is None
+    write(result, tmp_path, formats=("csv", "json"), figure=False)
+    with (tmp_path / "u.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert list(rows[0])[:2] == ["m", "converged"]
+    assert [row["converged"] for row in rows] == ["1", "0", "1"]
+    doc = json.loads((tmp_path / "u.json").read_text())
+    assert doc["converged"] == [True, False, True]
+    assert doc["data"]["gamma[maxwellian]"][1] == [None, None]
+    xr = pytest.importorskip("xarray")
+    pytest.importorskip("netCDF4")
+    write(result, tmp_path, formats=("netcdf",), figure=False)
+    with xr.open_dataset(tmp_path / "u.nc") as dataset:
+        np.testing.assert_array_equal(dataset["converged"].values, [True, False, True])
+        assert dataset["converged"].dims == ("m",)
+
+
+def test_finite_but_unconverged_points_are_flagged():
+    """The issue's case: sonine-3.21 has no solution at alpha = 0.1 (a finite gamma_1 of 9.6e6
+    is the last iterate); the flag comes from the HCS solve, not from a NaN."""
+    text = UNCONVERGED.replace("fractions = [0.5, 0.5]", "fractions = [1e-12, 0.999999999999]")
+    text = text.replace('"eta[maxwellian]", "varpi[maxwellian]", "tracer_D[maxwellian]"', "")
+    text = text.replace("maxwellian", "sonine-3.21").replace("masses = [2.0, 1.0]",
+                                                              "masses = [1000.0, 1.0]")
+    text = text.replace('name = "m", parameter = "masses[1]", values = [2.0, 1e300, 5.0]',
+                        'name = "alpha", parameter = "alpha", values = [0.1, 0.9]')
+    result = run(parse(text))
+    gamma = result.data["gamma[sonine-3.21]"]
+    assert np.all(np.isfinite(gamma)) and gamma[0, 0] > 9e6
+    np.testing.assert_array_equal(result.converged, [False, True])
+
+
+def test_tracer_scene_points_that_failed_are_flagged():
+    """tracer_D runs its own HCS solve (the tracer mixture): its failures are flagged."""
+    text = UNCONVERGED.replace(
+        'outputs = ["gamma[maxwellian]", "eta[maxwellian]", "varpi[maxwellian]", '
+        '"tracer_D[maxwellian]"]', 'outputs = ["chi", "tracer_D[maxwellian]"]')
+    result = run(parse(text))
+    assert "tracer[maxwellian]" in result.evaluated
+    np.testing.assert_array_equal(result.converged, [True, False, True])
+
+
+def test_cli_exits_1_with_one_summary_line_and_writes_the_files(tmp_path, capsys):
+    path = tmp_path / "u.toml"
+    path.write_text(UNCONVERGED)
+    assert main([str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 1
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1
+    assert captured.err.startswith("granmix run: scene u: 1 of 3 sweep points did not converge")
+    assert (tmp_path / "out" / "u.csv").exists() and (tmp_path / "out" / "u.json").exists()
+
+
+def test_progress_is_reported_after_every_chunk_up_to_one():
+    scene = parse(scene_text(["gamma[maxwellian]"]) + "\n[run]\nchunk_size = 4\n")
+    fractions = []
+    run(scene, progress=fractions.append)
+    assert fractions == [4 / 15, 8 / 15, 12 / 15, 1.0]
+
+
+def test_progress_bar_appears_only_for_long_runs():
+    import io
+
+    from granmix_sym.progress import ProgressBar
+
+    quiet, shown = io.StringIO(), io.StringIO()
+    short = ProgressBar("scene t", stream=quiet, delay=60.0)
+    for f in (0.5, 1.0):
+        short(f)
+    short.close()
+    assert quiet.getvalue() == ""
+    long = ProgressBar("scene t", stream=shown, delay=0.0, every=0.0)
+    for f in (0.25, 1.0):
+        long(f)
+    long.close()
+    text = shown.getvalue()
+    assert text.startswith("\rscene t [") and " 25.0% " in text and "100.0% " in text
+    assert text.endswith("\n") and text.count("\r") == 2

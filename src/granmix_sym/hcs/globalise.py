@@ -1,7 +1,7 @@
 """Per-element rescue of the HCS elements the backends' Newton iteration left unconverged.
 
-The backends (newton.py, compiled.py and ports of it) run one fast globalisation: Newton steps
-capped at STEP_MAX, Armijo backtracking on a weighted residual. That merit function is scaled
+The backends (newton.py, and the C library of c_backend.py) run one fast globalisation:
+Newton steps capped at STEP_MAX, Armijo backtracking on a weighted residual. That merit function is scaled
 by frequency weights that change with the iterate, and for strongly disparate mixtures (mass
 and size ratios of 1e2..1e3, a heavy species far hotter than the others) its descent
 direction leads the iterate into a valley where every step is damped (Status.NO_PROGRESS)
@@ -34,6 +34,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
 from granmix_sym.hcs import newton
 from granmix_sym.hcs.approximation import MAXWELLIAN
 from granmix_sym.hcs.problem import Problem
@@ -59,12 +60,12 @@ Pieces = list[tuple[np.ndarray, newton.Outcome]]
 """Solved elements: (their indices in the problem, their newton.solve outcome), per stage."""
 
 
-def make_rates(problem: Problem, approximation: str):
+def make_rates(problem: Problem, approximation: str, config: RuntimeConfig | None = None):
     """The rates object of ``approximation`` for ``problem`` (rates.py)."""
-    maxwellian = MaxwellianRates(problem)
+    maxwellian = MaxwellianRates(problem, config=config)
     if approximation == MAXWELLIAN:
         return maxwellian
-    return SonineRates(problem, approximation, maxwellian)
+    return SonineRates(problem, approximation, maxwellian, config=config)
 
 
 def _norm(v: np.ndarray) -> np.ndarray:
@@ -152,7 +153,8 @@ def inelasticity_scaled(problem: Problem, t: np.ndarray) -> Problem:
                                q=problem.q + (1.0 - t) * problem.e, e=t * problem.e)
 
 
-def continuation(problem: Problem, approximation: str) -> tuple[np.ndarray, np.ndarray]:
+def continuation(problem: Problem, approximation: str, config: RuntimeConfig | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """Continuation in the inelasticity (module docstring, stage 2): (y at t = 1, mask of
     the elements that reached t = 1). Per element: from t = 0, y = 0 (exact), steps h in t
     (first STEP0) with the previous solution as predictor and affine_newton as corrector
@@ -165,7 +167,8 @@ def continuation(problem: Problem, approximation: str) -> tuple[np.ndarray, np.n
     for _ in range(MAX_STEPS):
         target = np.minimum(1.0, t + h)
         scaled = inelasticity_scaled(problem.take(active), target)
-        new_y, ok = affine_newton(make_rates(scaled, approximation), y, CORRECTOR_ROUNDS)
+        new_y, ok = affine_newton(make_rates(scaled, approximation, config), y,
+                                  CORRECTOR_ROUNDS)
         t = np.where(ok, target, t)
         y = np.where(ok, new_y, y)
         h = np.where(ok, 2.0 * h, 0.5 * h)
@@ -202,10 +205,12 @@ def _polish(rates, y: np.ndarray, x: np.ndarray, max_iterations: int
     return out, _solved(out, x)
 
 
-def rescue(problem: Problem, approximation: str, max_iterations: int) -> Pieces:
+def rescue(problem: Problem, approximation: str, max_iterations: int,
+           config: RuntimeConfig | None = None) -> Pieces:
     """The elements of ``problem`` that some stage of the module docstring solves, as pieces
-    (indices into the problem, newton.solve outcome from the stage's candidate)."""
-    rates = make_rates(problem, approximation)
+    (indices into the problem, newton.solve outcome from the stage's candidate); config: the
+    runtime configuration of the kernels (granmix_sym.config)."""
+    rates = make_rates(problem, approximation, config)
     pieces: Pieces = []
     left = np.arange(problem.n)
 
@@ -227,24 +232,26 @@ def rescue(problem: Problem, approximation: str, max_iterations: int) -> Pieces:
                 left = left[keep]
 
     start = (np.zeros((problem.s, problem.n)) if approximation == MAXWELLIAN
-             else maxwellian_solution(problem, max_iterations))
+             else maxwellian_solution(problem, max_iterations, config))
     attempt(lambda sub, cols: affine_newton(rates.take(cols), start[:, cols]))
-    attempt(lambda sub, cols: continuation(sub, approximation))
+    attempt(lambda sub, cols: continuation(sub, approximation, config))
     # y = 0 is already stage 1's start for "maxwellian"
     for k in range(1 if approximation == MAXWELLIAN else 0, 3):
         attempt(lambda sub, cols, k=k: affine_newton(rates.take(cols), restarts(sub)[k]))
     return pieces
 
 
-def maxwellian_solution(problem: Problem, max_iterations: int) -> np.ndarray:
+def maxwellian_solution(problem: Problem, max_iterations: int,
+                        config: RuntimeConfig | None = None) -> np.ndarray:
     """Unnormalised log-temperatures (s, n) of the Maxwellian HCS (newton.solve from y = 0,
     rescued where it fails; 0 where nothing converges): the start of the Sonine rescue."""
     y0 = np.zeros((problem.s, problem.n))
-    out, solved = _polish(MaxwellianRates(problem), y0, problem.x, max_iterations)
+    out, solved = _polish(MaxwellianRates(problem, config=config), y0, problem.x,
+                          max_iterations)
     y = np.where(solved, out.y, 0.0)
     rest = np.flatnonzero(~solved)
     if len(rest):
-        for cols, piece in rescue(problem.take(rest), MAXWELLIAN, max_iterations):
+        for cols, piece in rescue(problem.take(rest), MAXWELLIAN, max_iterations, config):
             y[:, rest[cols]] = piece.y
     return y
 

@@ -6,10 +6,12 @@ that fit the CPU cache). "maxwellian" uses zeta_i^(0) of Eq. 3.18 (a2 = 0); "son
 "sonine-3.24" use zeta_i* of Eq. 3.17 with the a2 of the linear systems Eq. 3.21 / Eq. 3.24,
 solved self-consistently (warm-started from the Maxwellian solution).
 
-Backends: "numpy" (newton.py, vectorised over the batch) and "compiled" (compiled.py, the same
-iteration per mixture in machine code, needs numba); "auto" takes the compiled one for batches
-of at least COMPILED_MIN_BATCH mixtures when numba is installed. Both converge to the same
-tolerance and agree to rounding (tests/test_hcs_compiled.py). The elements a backend leaves
+Backends: "numpy" (newton.py, vectorised over the batch) and "c" (c_backend.py, the same
+iteration per mixture in the C library compiled at install; "compiled" is another name for
+it); "auto" takes "c" whenever the library is built and s <= c_backend.MAX_SPECIES, else
+"numpy". Both converge to the same tolerance and agree to rounding (tests/test_hcs_c.py). The
+backend, the kernels (specialised or generic), the threads and the chunk size come from the
+RuntimeConfig (granmix_sym.config) passed as ``config=``. The elements a backend leaves
 unconverged are retried per element by globalise.rescue (affine-covariant Newton, continuation
 in the inelasticity, restarts), the same for every backend: an element is flagged only when no
 method finds a root.
@@ -17,64 +19,63 @@ method finds a root.
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 from concurrent.futures import ThreadPoolExecutor
-from types import ModuleType
 
 import numpy as np
 
-from granmix_sym.hcs import globalise, newton
+from granmix_sym.config import BACKENDS, RuntimeConfig, resolve
+from granmix_sym.hcs import c_backend, globalise, newton
 from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_24, check_approximation
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
 from granmix_sym.hcs.rates import MaxwellianRates, SonineRates
 from granmix_sym.hcs.result import HCSResult
 from granmix_sym.mixture import Mixture
-from granmix_sym.parallel import threads
 
-BACKENDS = ("auto", "numpy", "compiled")
-COMPILED_MIN_BATCH = 4096
-"""Smallest batch "auto" solves with the compiled backend (below it, loading the machine code
-costs more than it saves)."""
-PAIRS_PER_CHUNK = 65536
-"""Batch elements per chunk times s^2 (about 512 KiB per pair array: the NumPy operations stay
-in the CPU caches; 2^16 was the fastest of 2^12..2^18 for binaries on this machine)."""
-COMPILED_AVAILABLE = importlib.util.find_spec("numba") is not None
-"""Whether numba is installed (hcs.compiled imports it, ~0.4 s, only when first used)."""
+ALIASES = {"compiled": "c"}
+"""Other names of backends ("compiled" was numba's JIT backend, which the C library replaced)."""
 MAX_ITERATIONS = 60
 WARM_START_TOL = 1e-3
 """Log-temperature step below which the Maxwellian warm start of a Sonine solve stops."""
 
 
-def auto_backend(n: int) -> str:
-    """The backend "auto" takes for a batch of n mixtures: "compiled" for n >=
-    COMPILED_MIN_BATCH when numba is installed, else "numpy"."""
-    return "compiled" if COMPILED_AVAILABLE and n >= COMPILED_MIN_BATCH else "numpy"
+def auto_backend(n: int, s: int = 1) -> str:
+    """The backend "auto" takes for a batch of n mixtures of s species: "c" when the C library
+    is built (faster than NumPy at every batch size, n = 1 included: nothing is compiled at
+    run time) and s <= c_backend.MAX_SPECIES, else "numpy"."""
+    return "c" if c_backend.AVAILABLE and s <= c_backend.MAX_SPECIES else "numpy"
 
 
 def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
-        backend: str = "auto") -> HCSResult:
+        backend: str | None = None, config: RuntimeConfig | None = None) -> HCSResult:
     """Temperature ratios, Sonine coefficients and cooling rate of the HCS (Eqs. 3.11-3.24).
 
     mixture: a :class:`~granmix_sym.Mixture`, possibly with batch dimensions (...), solved in
     one vectorised call. approximation: "maxwellian" (a2 = 0, zeta_i^(0) of Eq. 3.18),
     "sonine-3.21" or "sonine-3.24" (a2 from Eq. 3.21 or Eq. 3.24 fed back into zeta_i* of
-    Eq. 3.17). backend: "auto", "numpy" or "compiled" (module docstring). Returns an
+    Eq. 3.17). backend: "auto", "numpy", "c" or "compiled" (= "c"; module docstring; None:
+    that of ``config``). config: the runtime configuration (None: the default). Returns an
     :class:`~granmix_sym.hcs.result.HCSResult`; every element has converged to a relative
     residual <= 1e-13 or is flagged converged=False with a reason.
     """
     if not isinstance(mixture, Mixture):
         raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
     check_approximation(approximation)
+    config = resolve(config)
+    if backend is None:
+        backend = config.backend
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    if backend == "compiled" and not COMPILED_AVAILABLE:
-        raise ValueError("backend 'compiled' needs numba: pip install granmix_sym[fast]")
     batch, s = mixture.batch_shape, mixture.s
     n = math.prod(batch)
-    use_compiled = (auto_backend(n) if backend == "auto" else backend) == "compiled"
+    chosen = auto_backend(n, s) if backend == "auto" else ALIASES.get(backend, backend)
+    if chosen == "c" and not c_backend.AVAILABLE:
+        raise ValueError(f"backend {backend!r} needs the C library, which this install did not "
+                         "build (no C compiler when granmix_sym was installed)")
+    if chosen == "c" and s > c_backend.MAX_SPECIES:
+        raise ValueError(f"backend {backend!r} solves mixtures of s <= {c_backend.MAX_SPECIES} "
+                         f"species, got s = {s}")
     flat = (
         mixture.masses.reshape(n, s),
         mixture.diameters.reshape(n, s),
@@ -86,18 +87,18 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
     fields |= {"zeta": np.empty(n), "residual": np.empty(n), "converged": np.empty(n, bool),
                "status": np.empty(n, np.int8), "iterations": np.empty(n, np.int32),
                "divergent": np.empty(n, bool)}
-    chunk = max(1, PAIRS_PER_CHUNK // (s * s))
+    chunk = max(1, config.hcs_pairs // (s * s))
 
     def solve_rows(start: int) -> None:
         rows = slice(start, start + chunk)
         problem = build(*(a[rows] for a in flat), mixture.d)
-        for name, value in _solve_chunk(problem, approximation, use_compiled).items():
+        for name, value in _solve_chunk(problem, approximation, chosen, config).items():
             fields[name][rows] = value.T
 
     starts = range(0, n, chunk)
-    workers = threads() if use_compiled else 1
+    workers = config.threads if chosen == "c" else 1
     if workers > 1 and len(starts) > 1:
-        # the compiled loop releases the GIL: chunks in parallel (disjoint rows of fields)
+        # the C loop releases the GIL: chunks in parallel (disjoint rows of fields)
         with ThreadPoolExecutor(min(workers, len(starts))) as pool:
             list(pool.map(solve_rows, starts))
     else:
@@ -107,41 +108,36 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
     return HCSResult(mixture=mixture, approximation=approximation, **shaped)
 
 
-def _compiled() -> ModuleType:
-    """granmix_sym.hcs.compiled, imported on first use (it imports numba)."""
-    return importlib.import_module("granmix_sym.hcs.compiled")
-
-
-def _solve_chunk(problem: Problem, approximation: str,
-                 use_compiled: bool) -> dict[str, np.ndarray]:
+def _solve_chunk(problem: Problem, approximation: str, backend: str,
+                 config: RuntimeConfig) -> dict[str, np.ndarray]:
     """The backend's Newton iteration on every element, then the per-element rescue
     (globalise.py) of those it left unconverged."""
-    if use_compiled:
-        out = _compiled().solve(problem, approximation, MAX_ITERATIONS, WARM_START_TOL)
+    if backend == "c":
+        out = c_backend.solve(problem, approximation, MAX_ITERATIONS, WARM_START_TOL)
     else:
-        out = _newton(problem, approximation)
+        out = _newton(problem, approximation, config)
     fields = _finish(problem, out)
     failed = np.flatnonzero(~fields["converged"])
     if len(failed):
         sub = problem.take(failed)
-        for cols, piece in globalise.rescue(sub, approximation, MAX_ITERATIONS):
+        for cols, piece in globalise.rescue(sub, approximation, MAX_ITERATIONS, config):
             rows = failed[cols]
             for name, value in _finish(sub.take(cols), piece).items():
                 fields[name][..., rows] = value
     return fields
 
 
-def _newton(problem: Problem, approximation: str) -> newton.Outcome:
+def _newton(problem: Problem, approximation: str, config: RuntimeConfig) -> newton.Outcome:
     """The NumPy backend: newton.solve, for Sonine approximations warm-started from the
     Maxwellian iteration stopped at WARM_START_TOL."""
-    maxwellian = MaxwellianRates(problem)
+    maxwellian = MaxwellianRates(problem, config=config)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == MAXWELLIAN:
         return newton.solve(maxwellian, y0, MAX_ITERATIONS)
     warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
                         stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
     start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
-    rates = SonineRates(problem, approximation, maxwellian)
+    rates = SonineRates(problem, approximation, maxwellian, config=config)
     return newton.solve(rates, start, MAX_ITERATIONS)
 
 

@@ -2,19 +2,28 @@
 
 `register(subparsers)` adds the subcommand to an argparse subparsers object (the parser's
 ``func`` default runs it and returns the exit code); `main(argv)` runs it standalone:
-``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 2 bad scene file.
+``python -m granmix_sym.scenes.cli scenes/fig3.toml``. Exit codes: 0 done, 1 done but some
+sweep points did not converge (the files are written, their rows flagged converged = 0; one
+summary line on stderr) or a file could not be written, 2 bad scene file or environment
+(FILE:LINE: key KEY: message, or the option or variable at fault) or an output directory that
+cannot be written (checked before the run: every existing part of its path a directory, new
+files possible in the deepest one), 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 from pathlib import Path
 
-from granmix_sym.scenes.errors import SceneError
+from granmix_sym.progress import ProgressBar
 from granmix_sym.scenes.runner import SceneResult, run
 from granmix_sym.scenes.spec import FORMATS, load
-from granmix_sym.scenes.writers import write
+from granmix_sym.scenes.writers import check_extras, write
+
+PROG = "granmix run"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -50,22 +59,66 @@ def trace_table(result: SceneResult) -> str:
     return "\n".join(lines)
 
 
-def run_command(args: argparse.Namespace) -> int:
-    """Run the subcommand for parsed arguments; returns the exit code."""
+def unwritable(directory: Path) -> str | None:
+    """Why files cannot be written into ``directory`` (created if missing), or None: a part of
+    its path that exists and is not a directory, or a deepest existing folder that refuses a
+    new file (probed with a temporary file, removed at once)."""
+    existing = directory
     try:
-        scene = load(args.scene)
-        result = run(scene, dask=args.dask)
-    except SceneError as error:
+        while not existing.exists() and existing.parent != existing:
+            existing = existing.parent
+        if not existing.is_dir():
+            return f"{existing} is not a directory"
+        fd, probe = tempfile.mkstemp(dir=existing, prefix=".granmix-probe-")
+    except OSError as error:  # no permission, read-only, /proc, name too long, ...
+        return f"cannot create files in {existing} ({error.strerror})"
+    os.close(fd)
+    os.unlink(probe)
+    return None
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run the subcommand for parsed arguments; returns the exit code (module docstring)."""
+    try:
+        return _run(args)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except ValueError as error:  # SceneError, $GRANMIX_THREADS, an unreachable scheduler
         print(f"error: {error}", file=sys.stderr)
         return 2
+
+
+def _run(args: argparse.Namespace) -> int:
+    scene = load(args.scene)
     directory = args.out or Path(scene.directory)
-    paths = write(result, directory, tuple(args.formats) if args.formats else None,
-                  figure=not args.no_figure)
+    problem = unwritable(directory)  # before the run: a result is never lost to it
+    if problem is not None and args.out is not None:
+        raise ValueError(f"--out {args.out}: {problem}")
+    if problem is not None:
+        raise scene.error(f"output directory {directory}: {problem}", ("output", "directory"))
+    formats = tuple(args.formats) if args.formats else scene.formats
+    check_extras(formats, figure=scene.figure is not None and not args.no_figure)
+    bar = ProgressBar(f"scene {scene.name}", delay=2.0) if not args.quiet else None
+    try:
+        result = run(scene, dask=args.dask, progress=bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    try:
+        paths = write(result, directory, formats, figure=not args.no_figure)
+    except OSError as error:
+        print(f"error: cannot write into {directory}: {error}", file=sys.stderr)
+        return 1
     if not args.quiet:
         print(f"scene {scene.name}: {result.scene.sweep.size} sweep points")
         print(trace_table(result))
     for path in paths:
         print(f"wrote {path}")
+    summary = result.summary()
+    if summary is not None:
+        print(f"{PROG}: {summary}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -15,21 +15,42 @@ from types import ModuleType
 
 import numpy as np
 
+from granmix_sym.config import RuntimeConfig
+from granmix_sym.hcs.approximation import check_approximation
 from granmix_sym.hcs.solve import auto_backend
 from granmix_sym.kernels import evaluate
 from granmix_sym.mixture import Mixture
 from granmix_sym.pairs import pair_table
 
-CHUNK = 16384
-"""Mixtures per chunk of the public transport functions (parallel.by_chunks): their
-(..., s, s) temporaries then stay in the CPU caches, and chunks run in parallel threads.
-The HCS backend is chosen once for the whole batch (whole_batch_backend), so that chunking
-never changes a number."""
+D_MIN = 2
+"""Smallest dimension of the transport coefficients: in d = 1 the traceless tensor
+V V - V^2 I/d of the shear viscosity vanishes identically (no shear), so the
+Chapman-Enskog transport problem of the review (Secs. 5-7) is posed for d >= 2."""
 
 
-def whole_batch_backend(mixture: Mixture) -> str:
-    """The HCS backend hcs(mixture) would take for the whole batch ("auto")."""
-    return auto_backend(math.prod(mixture.batch_shape))
+def check_arguments(mixture: Mixture, approximation: str = "maxwellian",
+                    equipartition: bool = False) -> None:
+    """Validate the arguments of a public transport function (ValueError naming the
+    argument): a Mixture with d >= D_MIN (d > 3 is dilute: Mixture refuses phi > 0 there),
+    an HCS approximation name, a boolean ``equipartition``."""
+    if not isinstance(mixture, Mixture):
+        raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
+    if mixture.d < D_MIN:
+        raise ValueError(f"d must be >= {D_MIN} for transport coefficients, got d={mixture.d} "
+                         "(in one dimension there is no shear: V V - V^2 I/d vanishes)")
+    check_approximation(approximation)
+    if not isinstance(equipartition, bool | np.bool_):
+        raise ValueError(f"equipartition must be True or False, got {equipartition!r}")
+
+
+def whole_batch_backend(mixture: Mixture, config: RuntimeConfig) -> str:
+    """The HCS backend hcs(mixture, config=config) would take for the whole batch. The public
+    transport functions run in chunks of config.transport_chunk mixtures (parallel.by_chunks:
+    their (..., s, s) temporaries then stay in the CPU caches, and chunks run in parallel
+    threads) and choose the backend once with this, so that chunking never changes a number."""
+    if config.backend != "auto":
+        return config.backend
+    return auto_backend(math.prod(mixture.batch_shape), mixture.s)
 
 
 class Context:
@@ -37,10 +58,13 @@ class Context:
 
     table   the :class:`~granmix_sym.pairs.PairTable` (weights w, c, c_d, c_d1, density, ...)
     gamma, theta, x (..., s), s, d: shortcuts to the table's fields
+    config  the runtime configuration the kernels are evaluated with (None: the default)
     """
 
-    def __init__(self, mixture: Mixture, gamma: np.ndarray):
-        self.mixture, self.gamma = mixture, gamma
+    def __init__(self, mixture: Mixture, gamma: np.ndarray,
+                 config: RuntimeConfig | None = None):
+        check_arguments(mixture)
+        self.mixture, self.gamma, self.config = mixture, gamma, config
         self.table = pair_table(mixture, gamma)
         self.s, self.d, self.x, self.theta = mixture.s, mixture.d, self.table.x, self.table.theta
         self._kernels: dict[str, dict[str, np.ndarray]] = {}
@@ -51,7 +75,8 @@ class Context:
     def kernel(self, module: ModuleType) -> dict[str, np.ndarray]:
         """The outputs of a generated pair kernel at this context (evaluated once)."""
         if module.__name__ not in self._kernels:
-            self._kernels[module.__name__] = evaluate(module, *self.table.kernel_args())
+            self._kernels[module.__name__] = evaluate(module, *self.table.kernel_args(),
+                                                      config=self.config)
         return self._kernels[module.__name__]
 
     def sums(self, module: ModuleType, a: np.ndarray | None = None) -> dict[str, np.ndarray]:
