@@ -19,6 +19,7 @@ import threading
 from pathlib import Path
 
 import granmix_sym.generated as generated
+import hcs_domain as dom
 import hcs_reference as ref
 import numpy as np
 import pytest
@@ -26,7 +27,7 @@ import pytest
 import granmix_sym
 from granmix_sym import Mixture, hcs
 from granmix_sym.chi import chi
-from granmix_sym.hcs import c_backend, solve
+from granmix_sym.hcs import c_backend, globalise, solve
 from granmix_sym.hcs.approximation import APPROXIMATIONS
 from granmix_sym.hcs.problem import build
 from granmix_sym.hcs.solve import MAX_ITERATIONS, WARM_START_TOL
@@ -36,6 +37,12 @@ pytestmark = pytest.mark.skipif(not c_backend.AVAILABLE, reason="C library not b
 ROOT = Path(__file__).resolve().parents[1]
 GAMMA_RTOL = 1e-13
 A2_ATOL = 1e-13
+A2_ACCURACY = 2e-12
+"""The a2 accuracy docs/hcs.md claims (normwise, against 50 digits). Over the whole stress
+domain a residual at the tolerance 1e-13 leaves a2 less well determined than gamma: e.g. an
+Eq. 3.21 quaternary (tests/hcs_domain.py seed 21, element 830) that both backends' Newton
+iteration solves on its own had a2 within 1.1e-13 (NumPy, residual 8.6e-14) and 8e-15
+(numba backend, which the C one ports) of 50 digits, gamma within 2e-14 for both."""
 A2_ILL_POSED = 10.0
 """|a2| beyond which a first-Sonine solution is meaningless and ill-conditioned (Eq. 3.21 for
 a heavy, dilute, very inelastic species): there the two backends may end differently."""
@@ -47,7 +54,7 @@ def _both(mixture: Mixture, approximation: str):
             hcs(mixture, approximation, backend="c"))
 
 
-def _assert_agree(a, b) -> None:
+def _assert_agree(a, b, a2_atol: float = A2_ATOL) -> None:
     """Same converged flags and, where converged, the same solution to rounding (where one
     backend finds a solution with |a2| > A2_ILL_POSED, the other may fail to)."""
     differ = a.converged != b.converged
@@ -58,7 +65,7 @@ def _assert_agree(a, b) -> None:
     np.testing.assert_allclose(b.gamma[ok], a.gamma[ok], rtol=GAMMA_RTOL, atol=0)
     np.testing.assert_allclose(b.zeta[ok], a.zeta[ok], rtol=GAMMA_RTOL, atol=0)
     scale = np.max(np.abs(a.a2[ok]), axis=-1, keepdims=True, initial=1e-300)
-    assert np.all(np.abs(b.a2[ok] - a.a2[ok]) <= A2_ATOL * np.maximum(scale, 1.0))
+    assert np.all(np.abs(b.a2[ok] - a.a2[ok]) <= a2_atol * np.maximum(scale, 1.0))
     assert np.all(b.residual[ok] <= 1e-13)
     np.testing.assert_array_equal(a.divergent, b.divergent)
 
@@ -537,3 +544,47 @@ def test_c_printer(expr, code):
     from granmix_sym.codegen.c_printer import CPrinter
 
     assert CPrinter().doprint(sympy.sympify(expr)) == code
+
+
+@pytest.mark.parametrize("approximation", APPROXIMATIONS)
+def test_domain_batches_same_flags_and_results_on_both_backends(monkeypatch, approximation):
+    """Issue 14: random mixtures of the documented stress domain (tests/hcs_domain.py), where
+    the Newton iteration of either backend alone leaves ~1% unconverged: with the rescue of
+    globalise.py both backends flag the same elements and agree to 1e-13 (a2 to
+    A2_ACCURACY); the C batch gives every element (rescued, unconverged and a sample of the
+    others) bit for bit what it gives alone."""
+    for s, d in ((2, 2), (3, 3), (4, 3)):
+        mix = dom.random_mixtures(1500, s, d, seed=21)
+        a, b = _both(mix, approximation)
+        np.testing.assert_array_equal(a.converged, b.converged)
+        _assert_agree(a, b, A2_ACCURACY)
+        with monkeypatch.context() as patch:
+            patch.setattr(globalise, "rescue", lambda *args: [])
+            primary = hcs(mix, approximation, backend="c")
+        rescued = np.flatnonzero(b.converged & ~primary.converged)
+        assert len(rescued) or approximation == "sonine-3.24" or s == 2
+        rows = np.concatenate([rescued[:6], np.flatnonzero(~b.converged)[:3],
+                               np.arange(0, 1500, 97)])
+        for k in rows:
+            single = hcs(dom.element(mix, k), approximation, backend="c")
+            assert int(single.status) == int(b.status[k])
+            assert np.array_equal(single.gamma, b.gamma[k], equal_nan=True)
+            assert np.array_equal(single.a2, b.a2[k], equal_nan=True)
+
+
+def test_issue_14_ternary_on_the_c_backend():
+    """The issue's mixture made no progress with the compiled backend (alone, or in a batch
+    of >= 4096 under "auto"); now it converges there to the NumPy backend's solution."""
+    numpy_result = hcs(dom.ISSUE_14, "maxwellian", backend="numpy")
+    alone = hcs(dom.ISSUE_14, "maxwellian", backend="c")
+    assert alone.converged
+    np.testing.assert_allclose(alone.gamma, numpy_result.gamma, rtol=GAMMA_RTOL, atol=0)
+    pool = _random(4095, 3, 3, seed=14)
+    mix = Mixture(np.concatenate([pool.masses, dom.ISSUE_14.masses[None]]),
+                  np.concatenate([pool.diameters, dom.ISSUE_14.diameters[None]]),
+                  np.concatenate([pool.fractions, dom.ISSUE_14.fractions[None]]),
+                  np.concatenate([pool.alpha, dom.ISSUE_14.alpha[None]]),
+                  np.append(pool.phi, dom.ISSUE_14.phi), 3)
+    batch = hcs(mix, "maxwellian")
+    assert batch.converged.all()
+    assert batch.gamma[-1].tolist() == alone.gamma.tolist()

@@ -11,7 +11,10 @@ iteration per mixture in the C library compiled at install; "compiled" is anothe
 it); "auto" takes "c" whenever the library is built and s <= c_backend.MAX_SPECIES, else
 "numpy". Both converge to the same tolerance and agree to rounding (tests/test_hcs_c.py). The
 backend, the kernels (specialised or generic), the threads and the chunk size come from the
-RuntimeConfig (granmix_sym.config) passed as ``config=``.
+RuntimeConfig (granmix_sym.config) passed as ``config=``. The elements a backend leaves
+unconverged are retried per element by globalise.rescue (affine-covariant Newton, continuation
+in the inelasticity, restarts), the same for every backend: an element is flagged only when no
+method finds a root.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from granmix_sym.config import BACKENDS, RuntimeConfig, resolve
-from granmix_sym.hcs import c_backend, newton
+from granmix_sym.hcs import c_backend, globalise, newton
 from granmix_sym.hcs.approximation import MAXWELLIAN, SONINE_3_24, check_approximation
 from granmix_sym.hcs.limits import divergent_tracers
 from granmix_sym.hcs.problem import Problem, build
@@ -107,20 +110,35 @@ def hcs(mixture: Mixture, approximation: str = SONINE_3_24, *,
 
 def _solve_chunk(problem: Problem, approximation: str, backend: str,
                  config: RuntimeConfig) -> dict[str, np.ndarray]:
+    """The backend's Newton iteration on every element, then the per-element rescue
+    (globalise.py) of those it left unconverged."""
     if backend == "c":
-        return _finish(problem, c_backend.solve(problem, approximation, MAX_ITERATIONS,
-                                                WARM_START_TOL))
+        out = c_backend.solve(problem, approximation, MAX_ITERATIONS, WARM_START_TOL)
+    else:
+        out = _newton(problem, approximation, config)
+    fields = _finish(problem, out)
+    failed = np.flatnonzero(~fields["converged"])
+    if len(failed):
+        sub = problem.take(failed)
+        for cols, piece in globalise.rescue(sub, approximation, MAX_ITERATIONS, config):
+            rows = failed[cols]
+            for name, value in _finish(sub.take(cols), piece).items():
+                fields[name][..., rows] = value
+    return fields
+
+
+def _newton(problem: Problem, approximation: str, config: RuntimeConfig) -> newton.Outcome:
+    """The NumPy backend: newton.solve, for Sonine approximations warm-started from the
+    Maxwellian iteration stopped at WARM_START_TOL."""
     maxwellian = MaxwellianRates(problem, config=config)
     y0 = np.zeros((problem.s, problem.n))
     if approximation == MAXWELLIAN:
-        out = newton.solve(maxwellian, y0, MAX_ITERATIONS)
-    else:
-        warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
-                            stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
-        start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
-        rates = SonineRates(problem, approximation, maxwellian, config=config)
-        out = newton.solve(rates, start, MAX_ITERATIONS)
-    return _finish(problem, out)
+        return newton.solve(maxwellian, y0, MAX_ITERATIONS)
+    warm = newton.solve(maxwellian, y0, MAX_ITERATIONS,
+                        stop=lambda size, y_size: size <= WARM_START_TOL * (1.0 + y_size))
+    start = np.where(np.isfinite(np.sum(warm.y, axis=0)), warm.y, 0.0)
+    rates = SonineRates(problem, approximation, maxwellian, config=config)
+    return newton.solve(rates, start, MAX_ITERATIONS)
 
 
 def _finish(problem: Problem, out: newton.Outcome) -> dict[str, np.ndarray]:
