@@ -316,11 +316,16 @@ def test_absent_species_and_extreme_ratios_exit_2(argv, needle):
 @pytest.mark.parametrize("extra,needle", [
     (["--collisions-per-particle", "1e308"], "must be <= 1e+07 samples"),  # OverflowError
     (["--collisions-per-particle", "1e12"], "must be <= 1e+07 samples"),  # MemoryError
+    (["--collisions-per-particle", "0.5"], "must give at least 2 samples"),  # NumPy's reshape
+    (["--collisions-per-particle", "0.75"], None),  # 2 samples: the smallest run allowed
     (["--output", "x" * 300], "File name too long"),  # OSError after the run
     (["--output", "x" * 300 + "/run.npz"], "File name too long"),
 ])
 def test_more_bad_arguments_exit_2_before_the_run(extra, needle):
     code, out, err = _cli(*ARGS, *extra, timeout=60)
+    if needle is None:  # the control: the smallest run that is allowed
+        assert code == 0 and "Traceback" not in err
+        return
     assert code == 2 and out == ""
     _one_error_line(err, needle)
 

@@ -75,6 +75,10 @@ CASES = {
                          "dsmc.points.beta", "unknown axis 'beta'"),
     "dsmc points values": (GOOD + '[dsmc]\npoints = { alpha = [] }\n', 16,
                            "dsmc.points.alpha", "non-empty list"),
+    "dsmc particles": (GOOD + '[dsmc]\nparticles = "many"\n', 16, "dsmc.particles",
+                       "must be int or float, got 'many'"),
+    "dsmc seed": (GOOD + '[dsmc]\nseed = 1.5\n', 16, "dsmc.seed", "must be int"),
+    "dsmc backend": (GOOD + '[dsmc]\nbackend = 3\n', 16, "dsmc.backend", "must be str"),
 }
 
 
@@ -223,11 +227,16 @@ def test_the_size_limit_is_the_available_memory(monkeypatch):
 
     text = edit("num = 5", "num = 1000")
     assert parse(text).sweep.size == 1000
-    monkeypatch.setattr(resources, "available_memory", lambda: 200e3)  # 200 kB
+    monkeypatch.setattr(resources, "available_memory", lambda: 100e3)  # 100 kB
+    # 1000 points x (1 axis + the 2 values of gamma, s = 2) x 64 bytes
     with pytest.raises(SceneError, match=r"1000 sweep points \(1 output each\) need about "
-                                         r"704 kB of memory and .* of computing, more than "
-                                         r"the 200 kB available"):
+                                         r"192 kB of memory and .* of computing, more than "
+                                         r"the 100 kB available"):
         parse(text)
+    monkeypatch.setattr(resources, "available_memory", lambda: 200e3)
+    assert parse(text).sweep.size == 1000
+
+
 @pytest.mark.parametrize("expression", ["9**9**9", "1 / (alpha - 0.6)", "log(-alpha)", "1e400",
                                         "1" + "0" * 400])
 def test_an_expression_that_is_not_finite_names_its_key(expression):

@@ -63,6 +63,8 @@ MAX_MASS_RATIO = 1e8
 mu_ji ~ m_min/m_max per collision), so no run reaches their stationary state."""
 MAX_DIAMETER_RATIO = 1e4
 """Largest sigma_max/sigma_min (collision rates span its (d-1)-th power)."""
+MIN_SAMPLES = 2
+"""Samples after t = 0 a run needs (the transient cut and the error bars need two)."""
 MAX_SAMPLES = 10**7
 """Most samples of a run (collisions_per_particle / sample_every): the time series are held
 in memory (and checked against it by the estimate, which needs them counted first)."""
@@ -180,6 +182,10 @@ def _make_setup(given, particles, collisions_per_particle, T0, substep_, sample_
         substep_ = DEFAULT_SUBSTEP[backend]
     substep_ = _check_positive("substep", substep_, 0.5)
     sample_every = _check_positive("sample_every", sample_every)
+    if cpp / sample_every < MIN_SAMPLES - 0.5:  # k = round(cpp / sample_every) below
+        raise ValueError(f"collisions_per_particle must give at least {MIN_SAMPLES} samples after "
+                         f"the start (collisions_per_particle >= {1.5 * sample_every:g} at "
+                         f"sample_every = {sample_every:g}), got {cpp:g}")
     if cpp / sample_every > MAX_SAMPLES:
         raise ValueError(f"collisions_per_particle / sample_every must be <= {MAX_SAMPLES:g} "
                          f"samples, got {cpp:g} / {sample_every:g}")

@@ -1,13 +1,13 @@
 """Per-element rescue of the HCS elements the backends' Newton iteration left unconverged.
 
-The backends (newton.py, and the C library of c_backend.py) run one fast globalisation:
-Newton steps capped at STEP_MAX, Armijo backtracking on a weighted residual. That merit function is scaled
-by frequency weights that change with the iterate, and for strongly disparate mixtures (mass
-and size ratios of 1e2..1e3, a heavy species far hotter than the others) its descent
+The backends (newton.py, and the C library of c_backend.py) run one fast globalisation: Newton
+steps capped at STEP_MAX, Armijo backtracking on a weighted residual. That merit function is
+scaled by frequency weights that change with the iterate, and for strongly disparate mixtures
+(mass and size ratios of 1e2..1e3, a heavy species far hotter than the others) its descent
 direction leads the iterate into a valley where every step is damped (Status.NO_PROGRESS)
-although a solution exists. This module takes the elements that ended unconverged, whatever
-the backend, and tries, per element and in this order (each stage only on the elements the
-previous ones did not solve):
+although a solution exists. This module takes the elements that ended unconverged, whatever the
+backend, and tries, per element and in this order (each stage only on the elements the previous
+ones did not solve):
 
 1. affine-covariant damped Newton (Deuflhard's NLEQ-ERR: a damping factor accepted by the
    natural monotonicity test ||J(y)^-1 F(y + lambda dy)|| < (1 - lambda/4) ||dy||, which is

@@ -27,6 +27,10 @@ _OUTPUT = {"directory", "formats"}
 _FIGURE = {"x", "quantities", "file", "relative_to", "logx", "title"}
 _DSMC = {"particles", "collisions_per_particle", "replicas", "seed", "substep",
          "sample_every", "backend", "points"}
+_DSMC_TYPES = {"particles": (int, float), "collisions_per_particle": (int, float),
+               "replicas": int, "seed": int, "substep": (int, float),
+               "sample_every": (int, float), "backend": str}
+"""The value types of the [dsmc] options (their ranges are checked by dsmc.simulate)."""
 _RUN = {"chunk_size", "kernels", "trace_memory"}
 FIGURE_SUFFIXES = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff",
                    "webp", "pgf")
@@ -176,7 +180,7 @@ def _scene(doc: dict, text: str, source: str, default_name: str) -> Scene:
     dilute = base.phi == 0.0 and not any(_sets_phi(a) for a in axes)
     outputs = _outputs(doc, base.s, dilute)
     try:
-        sweep.check_size(len(outputs), base.s)
+        sweep.check_size(sum(point_values(o, base.s) for o in outputs), len(outputs))
     except ValueError as error:
         raise SceneError(str(error), key=("sweep",), line=locate(text, ("sweep", 0))) from None
     output = _get(doc, "output", dict, (), {})
@@ -196,6 +200,8 @@ def _scene(doc: dict, text: str, source: str, default_name: str) -> Scene:
         raise SceneError(f"must be one of {', '.join(KERNEL_MODES)}", key=("run", "kernels"))
     dsmc = _get(doc, "dsmc", dict, (), {})
     _check_keys(dsmc, _DSMC, ("dsmc",))
+    for option, kind in _DSMC_TYPES.items():
+        _get(dsmc, option, kind, ("dsmc",))
     points = _dsmc_points(dsmc, sweep)
     return Scene(
         name=name, description=_get(doc, "description", str, (), ""), source=source, text=text,
@@ -310,6 +316,24 @@ def _sets_phi(axis: Axis) -> bool:
         return True
     return axis.parameter is not None and axis.parameter.field == "phi" and bool(
         np.any(axis.values))
+
+
+RECORD_VALUES = {"integrals": lambda s: 3 * s * s + 3 * s, "dsmc": lambda s: 4 * s + 2}
+"""Numbers per sweep point of the record outputs (zeta0, zeta1, Lambda0, Lambda1, omega, xi;
+the DSMC's gamma, a2 and their errors, zeta and its error)."""
+
+
+def point_values(output: str, s: int) -> int:
+    """Numbers per sweep point of an output: from the shape its quantity documents ((...),
+    (..., s) or (..., s, s), graph.QUANTITIES), or RECORD_VALUES."""
+    quantity = split_name(output)[0]
+    if quantity in RECORD_VALUES:
+        return RECORD_VALUES[quantity](s)
+    doc = QUANTITIES[quantity].doc
+    for shape, count in (("(..., s, s)", s * s), ("(..., s)", s), ("(...)", 1)):
+        if shape in doc:
+            return count
+    return max(s * s, 4 * s + 2, 6)
 
 
 def _outputs(doc: dict, s: int, dilute: bool) -> tuple[str, ...]:

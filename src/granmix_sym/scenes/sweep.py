@@ -125,17 +125,16 @@ class Sweep:
         """Number of sweep points."""
         return math.prod(self.shape)
 
-    def estimate(self, outputs: int, s: int) -> tuple[float, float]:
-        """(bytes, seconds) of a scene computing ``outputs`` outputs of a mixture of ``s``
-        species over this sweep: at most max(s^2, 4s + 2, 6) values per output and point
-        (D and chi are s x s, dsmc has 4s + 2 fields, integrals 6) plus the axis values."""
-        values = len(self.axes) + outputs * max(s * s, 4 * s + 2, 6)
-        return (float(self.size) * values * VALUE_BYTES,
+    def estimate(self, values: int, outputs: int) -> tuple[float, float]:
+        """(bytes, seconds) of a scene computing ``outputs`` outputs with ``values`` numbers
+        per sweep point in all (:func:`point_values`) over this sweep, axis values included."""
+        per_point = len(self.axes) + values
+        return (float(self.size) * per_point * VALUE_BYTES,
                 float(self.size) * outputs * OUTPUT_SECONDS)
 
-    def check_size(self, outputs: int, s: int) -> None:
+    def check_size(self, values: int, outputs: int) -> None:
         """ValueError giving the estimate when the sweep does not fit the available memory."""
-        memory, seconds = self.estimate(outputs, s)
+        memory, seconds = self.estimate(values, outputs)
         plural = "s" if outputs != 1 else ""
         _check_memory(memory, f"{self.size} sweep points ({outputs} output{plural} each)",
                       f" and {resources.format_duration(seconds)} of computing")
