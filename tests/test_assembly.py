@@ -217,3 +217,13 @@ def test_sums_must_name_existing_outputs():
         _derivation(sums=(SpeciesSum("F", "vector", ("g",)),))
     with pytest.raises(ValueError, match="degrees of unknown outputs"):
         _derivation(degrees={"g": 0})
+
+
+def test_only_computes_the_named_sums_and_the_same_values():
+    mix, gamma = _mixture(3)
+    table, k = _at(mix, gamma, transfer)
+    u = np.random.default_rng(5).normal(size=gamma.shape)
+    every = transfer.assemble(table, k, u={"eta_b_second": u})
+    one = transfer.assemble(table, k, u={"eta_b_second": u}, only=("eta_b_second",))
+    assert set(one) == {"eta_b_second"} and "p_transfer" in every
+    np.testing.assert_array_equal(one["eta_b_second"], every["eta_b_second"])

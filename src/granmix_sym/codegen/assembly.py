@@ -113,7 +113,10 @@ def assemble_context(derivation: Derivation) -> dict | None:
     """Template variables of the ``assemble`` function (None when nothing is declared)."""
     if not derivation.sums:
         return None
-    statements = [line for total in derivation.sums for line in _lines(total)]
+    statements = []
+    for total in derivation.sums:
+        statements.append(f'if only is None or "{total.name}" in only:')
+        statements += [f"    {line}" for line in _lines(total)]
     text = "\n".join(statements)
     helpers = [h for h in ("diag", "partner_sum", "rowsum") if f"{h}(" in text]
     return {

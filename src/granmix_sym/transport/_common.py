@@ -79,11 +79,9 @@ class Context:
                                                       config=self.config)
         return self._kernels[module.__name__]
 
-    def sums(self, module: ModuleType, a: np.ndarray | None = None) -> dict[str, np.ndarray]:
-        """The species sums the module's derivation declares (generated ``assemble``); with
-        Sonine coefficients ``a``, also the Jacobians of its Sonine terms (not cached)."""
-        if a is not None:
-            return module.assemble(self.table, self.kernel(module), a)
+    def sums(self, module: ModuleType) -> dict[str, np.ndarray]:
+        """The species sums the module's derivation declares (generated ``assemble``; its
+        Jacobians and "linear" sums are asked of ``assemble`` directly)."""
         if module.__name__ not in self._sums:
             self._sums[module.__name__] = module.assemble(self.table, self.kernel(module))
         return self._sums[module.__name__]

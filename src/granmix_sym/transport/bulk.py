@@ -107,8 +107,8 @@ def bulk_from_state(ctx: Context, state: State, approximation: str) -> BulkVisco
     varpi = solve_constrained(matrix, rhs, x, largest(x))
     zeta11 = rowsum(xi * varpi)
     prime = tr["eta_b_prime"]
-    second = _transfer.assemble(ctx.table, ctx.kernel(_transfer),
-                                u={"eta_b_second": varpi})["eta_b_second"]
+    second = _transfer.assemble(ctx.table, ctx.kernel(_transfer), u={"eta_b_second": varpi},
+                                only=("eta_b_second",))["eta_b_second"]
     return BulkViscosity(
         p_star=p_star, zeta10=zeta10, A=d**2 * a_red, varpi=varpi,
         eta_b_prime=prime, eta_b_second=second, eta_b=prime + second,
