@@ -73,13 +73,13 @@ def collision_integrals(mixture: Mixture, gamma, *,
     if not isinstance(mixture, Mixture):
         raise ValueError(f"mixture must be a granmix_sym.Mixture, got {type(mixture).__name__}")
     g = mixture.check_gamma(gamma)
-    theta = mixture.theta(g)
+    table = pair_table(mixture, g)
+    theta = table.theta
     if not np.all((theta >= THETA_RANGE[0]) & (theta <= THETA_RANGE[1])):
         raise ValueError(
             f"gamma gives theta_i = m_i/(m_bar gamma_i) (Eq. 3.15) outside [{THETA_RANGE[0]:g}, "
             f"{THETA_RANGE[1]:g}], where the collision integrals (powers of theta up to "
             f"theta^-5) leave the floating-point range; got gamma = {g}, theta = {theta}")
-    table = pair_table(mixture, g)
 
     def sums(module) -> dict[str, np.ndarray]:
         return species_sums(module, table, config=config)

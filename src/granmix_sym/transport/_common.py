@@ -69,8 +69,6 @@ class Context:
         self.s, self.d, self.x, self.theta = mixture.s, mixture.d, self.table.x, self.table.theta
         self._kernels: dict[str, dict[str, np.ndarray]] = {}
         self._sums: dict[str, dict[str, np.ndarray]] = {}
-        self.memo: dict[str, np.ndarray] = {}
-        """Results shared by the solvers at this context (e.g. eta_b', used by bulk and shear)."""
 
     def kernel(self, module: ModuleType) -> dict[str, np.ndarray]:
         """The outputs of a generated pair kernel at this context (evaluated once)."""
@@ -80,11 +78,16 @@ class Context:
         return self._kernels[module.__name__]
 
     def sums(self, module: ModuleType) -> dict[str, np.ndarray]:
-        """The species sums the module's derivation declares (generated ``assemble``; its
-        Jacobians and "linear" sums are asked of ``assemble`` directly)."""
+        """The species sums the module's derivation declares (generated ``assemble``),
+        computed once; Jacobians and "linear" sums come from :meth:`sum`."""
         if module.__name__ not in self._sums:
             self._sums[module.__name__] = module.assemble(self.table, self.kernel(module))
         return self._sums[module.__name__]
+
+    def sum(self, module: ModuleType, name: str, **options) -> dict[str, np.ndarray]:
+        """The one species sum ``name`` of the module with the ``assemble`` options (a=, dw=,
+        jacobian=, u=): its value and the derivatives they ask for, nothing else."""
+        return module.assemble(self.table, self.kernel(module), only=(name,), **options)
 
 
 def largest(x: np.ndarray) -> np.ndarray:

@@ -87,11 +87,6 @@ def _bulk_viscosity(mixture: Mixture, approximation: str, backend: str,
     return bulk_from_state(Context(mixture, state.gamma, config), state, approximation)
 
 
-def eta_b_prime(ctx: Context) -> np.ndarray:
-    """eta_b'* of Eqs. 7.14 / 7.17 (Maxwellians at the context's gamma)."""
-    return ctx.sums(_transfer)["eta_b_prime"]
-
-
 def bulk_from_state(ctx: Context, state: State, approximation: str) -> BulkViscosity:
     """bulk_viscosity at a given HCS state and its Context."""
     gamma, zeta, x, d, s = state.gamma, state.zeta, ctx.x, ctx.d, ctx.s
@@ -107,8 +102,7 @@ def bulk_from_state(ctx: Context, state: State, approximation: str) -> BulkVisco
     varpi = solve_constrained(matrix, rhs, x, largest(x))
     zeta11 = rowsum(xi * varpi)
     prime = tr["eta_b_prime"]
-    second = _transfer.assemble(ctx.table, ctx.kernel(_transfer), u={"eta_b_second": varpi},
-                                only=("eta_b_second",))["eta_b_second"]
+    second = ctx.sum(_transfer, "eta_b_second", u={"eta_b_second": varpi})["eta_b_second"]
     return BulkViscosity(
         p_star=p_star, zeta10=zeta10, A=d**2 * a_red, varpi=varpi,
         eta_b_prime=prime, eta_b_second=second, eta_b=prime + second,

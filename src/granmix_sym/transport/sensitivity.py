@@ -78,8 +78,7 @@ def _derivatives(ctx: Context, module, name: str, dweights: np.ndarray,
     """The generated species sum ``name`` of ``module`` with its parameter derivatives along
     dweights and its ln-gamma Jacobian: (value, d/dp, d/d ln gamma) for a vector sum F_i, and
     ((M a)_i, d/dp, d/d ln gamma at fixed a, M) for a Sonine matrix M (Eqs. 3.17, 3.20)."""
-    out = module.assemble(ctx.table, ctx.kernel(module), dw=dweights, jacobian=True,
-                          only=(name,), **({} if a is None else {"a": a}))
+    out = ctx.sum(module, name, dw=dweights, jacobian=True, **({} if a is None else {"a": a}))
     if a is None:
         return out[name], out[name + "__dw"], out[name + "__dy"]
     return out[name + "__a"], out[name + "__dw_a"], out[name + "__dy_a"], out[name]

@@ -92,9 +92,8 @@ def shear_from_state(ctx: Context, state: State) -> ShearViscosity:
     eta_c = np.zeros_like(eta_k)
     if dense:
         tr = ctx.sums(_transfer)
-        collisional = _transfer.assemble(ctx.table, ctx.kernel(_transfer),
-                                         u={"eta_collisional": eta_i},
-                                         only=("eta_collisional",))["eta_collisional"]
+        collisional = ctx.sum(_transfer, "eta_collisional",
+                              u={"eta_collisional": eta_i})["eta_collisional"]
         eta_c = d / (d + 2.0) * tr["eta_b_prime"] + collisional
     return ShearViscosity(eta=eta_k + eta_c, eta_kinetic=eta_k, eta_collisional=eta_c,
                           eta_species=eta_i, gamma=gamma, zeta=zeta,
