@@ -148,3 +148,21 @@ def test_screenshots_of_three_pages(site, tmp_path):
                        ("gallery/index.html", "gallery.png")):
         _chromium(page, tmp_path, f"--screenshot={folder / name}")
         assert (folder / name).read_bytes().startswith(b"\x89PNG"), name
+
+
+def test_committed_captions_are_the_reviews():
+    """docs/review_captions.json (the gallery's captions, so that the site builds without the
+    review) equals what granmix_pages.extract_captions reads from the review, where it lies
+    beside the repository (in CI, shared/ next to the clone)."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    import granmix_pages
+
+    committed = json.loads((ROOT / "docs" / "review_captions.json").read_text(encoding="utf-8"))
+    assert {"fig1", "fig2", "fig3", "fig4"} <= set(committed)
+    assert all(text.strip() for text in committed.values())
+    paper = next((p for p in granmix_pages.PAPER_CANDIDATES if p.is_file()), None)
+    if paper is None:
+        pytest.skip("the review is not beside the repository (shared/paper/)")
+    assert granmix_pages.extract_captions(paper) == committed

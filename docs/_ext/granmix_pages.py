@@ -28,8 +28,9 @@ TESTS = ROOT / "tests"
 DOCS = ROOT / "docs"
 PAPER_NAME = Path("shared") / "paper" / "review-partial-temperatures.tex"
 PAPER_CANDIDATES = (ROOT.parent / PAPER_NAME, ROOT.parent.parent / PAPER_NAME)
-"""Where the review may lie: shared/ beside the clone (CI, /work/main) or one level up (a
-worktree under /work/wt/)."""
+"""Where the review may lie: shared/ beside the clone (CI, /work/main) or one level up."""
+CAPTIONS = DOCS / "review_captions.json"
+"""The review's figure captions, extracted from it once (extract_captions)."""
 
 PAPER_TESTS = ("test_paper_forms.py",)
 """Test files that compare kernels with the review's printed closed forms."""
@@ -229,18 +230,21 @@ def formula_pages() -> dict[str, str]:
 
 
 def review_captions() -> dict[str, str]:
-    """The review's figure captions by label, as MyST text (empty when the review is not
-    beside the repository)."""
-    paper = next((p for p in PAPER_CANDIDATES if p.is_file()), None)
-    if paper is None:
-        return {}
+    """The review's figure captions by label, as MyST text: docs/review_captions.json, which
+    :func:`extract_captions` wrote from the review (tests/test_docs.py checks it still
+    matches wherever the review lies beside the repository), so the site builds without it."""
+    return json.loads(CAPTIONS.read_text(encoding="utf-8"))
+
+
+def extract_captions(paper: Path) -> dict[str, str]:
+    """The figure captions of the review's LaTeX source ``paper``, by label (MyST text)."""
     captions = {}
     for figure in re.findall(r"\\begin\{figure\}(.*?)\\end\{figure\}", paper.read_text(), re.S):
         label = re.search(r"\\label\{([^}]+)\}", figure)
         caption = re.search(r"\\caption\{(.*)\}", re.sub(r"\\label\{[^}]+\}", "", figure), re.S)
         if label and caption:
             captions[label[1]] = _caption_text(caption[1])
-    return captions
+    return dict(sorted(captions.items()))
 
 
 def _caption_text(tex: str) -> str:
